@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(augur VERSION 0.1.0 LANGUAGES C CXX)
+
+# Augur: coupled DEM / rigid-body simulator for bulk-material handling machines.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(AUGUR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(AUGUR_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(AUGUR_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(AUGUR_WERROR "Treat warnings as errors" OFF)
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+
+# project-wide warning and optimisation flags, applied per target
+add_library(augur_options INTERFACE)
+target_compile_options(augur_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<BOOL:${AUGUR_WERROR}>:-Werror>
+  $<$<CONFIG:Release,RelWithDebInfo>:-O3 -fno-math-errno>
+  $<$<BOOL:${AUGUR_NATIVE}>:-march=native>)
+# floating point stays strict IEEE (no -ffast-math): results are bitwise reproducible.
+
+add_subdirectory(dem)
+add_subdirectory(app)
+if(AUGUR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AUGUR_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

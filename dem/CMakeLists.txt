@@ -1,0 +1,12 @@
+# augur_dem: particles, contact laws, neighbour search, walls, insertion, time stepping.
+add_library(augur_dem
+  particles.cpp
+  trimesh.cpp
+  mesh_contact.cpp
+  walls.cpp
+  lists.cpp
+  insertion.cpp
+  simulation.cpp
+  contact/registry.cpp)
+target_include_directories(augur_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(augur_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE augur_options PkgConfig::ASSIMP)

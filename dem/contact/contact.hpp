@@ -1,0 +1,46 @@
+// What a contact law reads and writes for one contact.
+//
+// Conventions (used by every piece): the contact is between particle i and
+// another body (particle j or a wall).  n points from the other body towards
+// i, so a repulsive force on i is along +n.  Relative velocities are those of
+// i's material point at the contact minus the other body's.
+#pragma once
+
+#include "dem/vec3.hpp"
+
+namespace augur::dem {
+
+struct ContactKinematics {
+  Vec3 n;             // unit normal, other body -> i
+  double delta = 0;   // overlap (m), > 0 in contact
+  Vec3 v_rel;         // contact-point velocity of i minus the other body's (m/s)
+  Vec3 w_rel;         // omega_i - omega_other (rad/s)
+  double m_eff = 0;   // effective mass m* = m_i m_j / (m_i + m_j), or m_i against a wall (kg)
+  double r_eff = 0;   // effective radius R* = R_i R_j / (R_i + R_j), or R_i against a wall (m)
+  double i_eff = 0;   // effective rotational inertia about the contact point (kg m^2), EPSD only
+};
+
+// Per-contact memory the engine stores between steps (one slot per contact).
+struct ContactHistory {
+  Vec3* xi = nullptr;      // tangential spring displacement (m), in the current tangent plane
+  Vec3* m_roll = nullptr;  // rolling spring moment (N m), EPSD only
+};
+
+struct ContactForce {
+  Vec3 force;    // total force on i (N)
+  Vec3 f_t;      // its tangential part (N), for the torque r x F_t
+  Vec3 m_roll;   // rolling-resistance moment on i (N m)
+  double f_n = 0;  // normal force magnitude, >= 0 or negative in tension (N)
+};
+
+// Rotates a history vector into the tangent plane of n, keeping its magnitude
+// (as LAMMPS granular and LIGGGHTS do): the contact frame turns with the pair.
+inline void rotate_into_tangent_plane(Vec3& h, const Vec3& n) {
+  const double h2 = norm2(h);
+  if (h2 == 0.0) return;
+  h -= dot(h, n) * n;
+  const double p2 = norm2(h);
+  if (p2 > 0.0) h *= std::sqrt(h2 / p2);
+}
+
+}  // namespace augur::dem

@@ -1,0 +1,57 @@
+// A contact law is composed from four pieces chosen by name at run time
+// (LAMMPS GRANULAR style): normal elasticity, damping, tangential friction and
+// rolling resistance.  The composition is resolved once per run into one
+// compiled kernel (see registry.hpp), never per contact.
+#pragma once
+
+#include <type_traits>
+
+#include "dem/contact/contact.hpp"
+#include "dem/contact/damping.hpp"
+#include "dem/contact/normal.hpp"
+#include "dem/contact/rolling.hpp"
+#include "dem/contact/tangential.hpp"
+
+namespace augur::dem {
+
+template <class NormalT, class DampingT, class TangentialT, class RollingT>
+struct ContactLaw {
+  using Normal = NormalT;
+  using Damping = DampingT;
+  using Tangential = TangentialT;
+  using Rolling = RollingT;
+  static constexpr bool kTangentialHistory = Tangential::kHasHistory;
+  static constexpr bool kRollingHistory = Rolling::kHasHistory;
+  static constexpr bool kNeedsInertia = std::is_same_v<Rolling, EpsdRolling>;
+
+  // Force and moments on i for one contact; updates the contact's history.
+  static ContactForce eval(const PairCoeffs& c, const ContactKinematics& k, double dt, ContactHistory h) {
+    // normal: elastic + dashpot
+    const NormalOut no = Normal::eval(c, k.r_eff, k.delta);
+    const double v_n = dot(k.v_rel, k.n);
+    const double c_n = Damping::template coeff<Normal>(c, k.m_eff, no.s_n);
+    const double f_n = no.f_el - c_n * v_n;
+    // tangential: spring-dashpot with Coulomb limit
+    const Vec3 v_t = k.v_rel - v_n * k.n;
+    Vec3 f_t;
+    if constexpr (kTangentialHistory) {
+      const double c_t = Damping::template coeff<Normal>(c, k.m_eff, no.s_t);
+      f_t = Tangential::force(c, no.s_t, c_t, f_n, k.n, v_t, dt, *h.xi);
+    }
+    // rolling resistance
+    Vec3 m_roll;
+    if constexpr (!std::is_same_v<Rolling, NoRolling>) m_roll = Rolling::moment(c, k, f_n, no.s_n, dt, h.m_roll);
+    return {f_n * k.n + f_t, f_t, m_roll, f_n};
+  }
+
+  // Elastic energy stored in one contact (normal + tangential + rolling springs), J.
+  static double energy(const PairCoeffs& c, double r_eff, double delta, const Vec3* xi, const Vec3* m_roll) {
+    const NormalOut no = Normal::eval(c, r_eff, delta);
+    double u = Normal::energy(c, r_eff, delta);
+    if constexpr (kTangentialHistory) u += Tangential::energy(no.s_t, *xi);
+    if constexpr (kRollingHistory) u += Rolling::energy(c, no.s_n, r_eff, m_roll);
+    return u;
+  }
+};
+
+}  // namespace augur::dem

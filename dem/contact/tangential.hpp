@@ -1,0 +1,47 @@
+// Tangential (friction) laws.
+#pragma once
+
+#include <cmath>
+
+#include "dem/contact/contact.hpp"
+#include "dem/material.hpp"
+
+namespace augur::dem {
+
+// Mindlin no-slip spring with displacement history and a Coulomb limit
+// (Mindlin 1949; Di Renzo & Di Maio 2004; LAMMPS granular "tangential mindlin").
+//   xi  <- rotate(xi) + v_t dt             history turned into the current tangent plane
+//   F_t  = -S_t xi - c_t v_t               spring (S_t from the normal law) + dashpot
+//   |F_t| <= mu F_n                        Coulomb: at the limit F_t is scaled to mu F_n and
+//   xi   = -(F_t + c_t v_t) / S_t          the history is reset to match (no stored excess)
+struct MindlinTangential {
+  static constexpr const char* kName = "mindlin";
+  static constexpr bool kHasHistory = true;
+
+  static Vec3 force(const PairCoeffs& c, double s_t, double c_t, double f_n, const Vec3& n,
+                    const Vec3& v_t, double dt, Vec3& xi) {
+    rotate_into_tangent_plane(xi, n);
+    xi += dt * v_t;
+    Vec3 f_t = -s_t * xi - c_t * v_t;
+    const double limit = c.mu * (f_n > 0.0 ? f_n : 0.0);
+    const double ft2 = norm2(f_t);
+    if (ft2 > limit * limit) {
+      f_t *= limit / std::sqrt(ft2);
+      xi = (s_t > 0.0 ? -1.0 / s_t : 0.0) * (f_t + c_t * v_t);
+    }
+    return f_t;
+  }
+  static double energy(double s_t, const Vec3& xi) { return 0.5 * s_t * norm2(xi); }
+};
+
+// Frictionless contact.
+struct NoTangential {
+  static constexpr const char* kName = "none";
+  static constexpr bool kHasHistory = false;
+  static Vec3 force(const PairCoeffs&, double, double, double, const Vec3&, const Vec3&, double, Vec3&) {
+    return {};
+  }
+  static double energy(double, const Vec3&) { return 0.0; }
+};
+
+}  // namespace augur::dem

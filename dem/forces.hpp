@@ -1,0 +1,291 @@
+// The contact force loop, compiled once per contact law (see contact/registry.cpp).
+//
+// Threads own contiguous ranges of particles [row_begin[t], row_begin[t+1]).
+// A pair (i, j > i) adds to j directly when j is in the same range, otherwise
+// into the thread's side buffer, which is summed in thread order afterwards:
+// the result depends on the thread count but never on scheduling.
+#pragma once
+
+#include <omp.h>
+
+#include <algorithm>
+
+#include "dem/contact/law.hpp"
+#include "dem/mesh_contact.hpp"
+#include "dem/model.hpp"
+
+namespace augur::dem::detail {
+
+// Contact between particle i (centre c, possibly a periodic image) and wall w at `touch`.
+template <class Law>
+inline void wall_contact(const Model& model, State& st, std::size_t i, const Vec3& c, std::size_t entry,
+                         const Wall& w, const WallState& ws, const WallTouch& touch, Vec3& fi, Vec3& ti,
+                         WallLoad& load, Workspace::Thread& th) {
+  const Particles& P = st.particles;
+  WallList& L = st.wall_contacts;
+  const double R = P.radius[i];
+  const double delta = R - touch.gap;
+  const double arm = touch.gap;  // centre to contact point
+  ContactKinematics k;
+  k.n = touch.n;
+  k.delta = delta;
+  k.v_rel = P.v[i] - cross(arm * P.omega[i], k.n) - ws.velocity_at(touch.point);
+  k.w_rel = P.omega[i] - ws.w_WB;
+  k.m_eff = P.mass[i];
+  k.r_eff = R;
+  if constexpr (Law::kNeedsInertia) k.i_eff = 1.4 * P.mass[i] * R * R;
+  ContactHistory h;
+  if constexpr (Law::kTangentialHistory) h.xi = &L.xi[entry];
+  if constexpr (Law::kRollingHistory) h.m_roll = &L.m_roll[entry];
+  const PairCoeffs& pc = model.materials.pair(P.material[i], w.material);
+  const ContactForce cf = Law::eval(pc, k, model.dt_s, h);
+  const Vec3 tc = arm * cross(cf.f_t, k.n) + cf.m_roll;  // torque about the centre
+  fi += cf.force;
+  ti += tc;
+  const Vec3 M = ws.X_WB.to_world(w.moment_point);
+  load.force_N -= cf.force;
+  load.torque_Nm -= cross(c - M, cf.force) + tc;
+  ++th.wall_contacts;
+  th.max_overlap_ratio = std::max(th.max_overlap_ratio, delta / R);
+}
+
+inline void clear_history(WallList& L, std::size_t e) {
+  if (!L.xi.empty()) L.xi[e] = {};
+  if (!L.m_roll.empty()) L.m_roll[e] = {};
+}
+
+// A newly touching mesh entry inherits the history of an entry of the same
+// mesh that stopped touching this step: the contact slid onto a neighbouring
+// triangle of the same surface patch.
+inline void carry_patch_history(WallList& L, std::size_t k0, std::size_t k1, const std::uint8_t* accepted) {
+  if (L.xi.empty() && L.m_roll.empty()) return;
+  for (std::size_t k = k0; k < k1; ++k) {
+    if (!accepted[k - k0] || L.active[k]) continue;
+    for (std::size_t q = k0; q < k1; ++q) {
+      if (!L.active[q] || accepted[q - k0]) continue;
+      if (!L.xi.empty()) { L.xi[k] = L.xi[q]; L.xi[q] = {}; }
+      if (!L.m_roll.empty()) { L.m_roll[k] = L.m_roll[q]; L.m_roll[q] = {}; }
+      L.active[q] = 0;
+      break;
+    }
+  }
+}
+
+template <class Law>
+void wall_forces(const Model& model, State& st, Workspace& ws, Workspace::Thread& th, std::size_t i) {
+  Particles& P = st.particles;
+  WallList& L = st.wall_contacts;
+  const std::int64_t b = L.offset[i], e = L.offset[i + 1];
+  if (b == e) return;
+  Vec3 fi, ti;
+  const double R = P.radius[i];
+  for (std::int64_t k = b; k < e;) {
+    const std::uint32_t code = L.wall[k];
+    const Wall& w = model.walls[code & kIndexMask];
+    const WallState& wst = st.walls[code & kIndexMask];
+    const Vec3 c = P.x[i] + ws.image_shift[code >> kImageShift];
+    WallLoad& load = th.wall_loads[code & kIndexMask];
+    if (w.kind != Wall::Kind::mesh) {
+      const WallTouch touch = touch_analytic(w, wst, c);
+      if (touch.gap < R && touch.gap > -R) {
+        wall_contact<Law>(model, st, i, c, static_cast<std::size_t>(k), w, wst, touch, fi, ti, load, th);
+        L.active[k] = 1;
+      } else if (L.active[k]) {
+        clear_history(L, static_cast<std::size_t>(k));
+        L.active[k] = 0;
+      }
+      ++k;
+      continue;
+    }
+    // a mesh: its candidate triangles for this image are consecutive
+    std::int64_t kend = k + 1;
+    while (kend < e && L.wall[kend] == code) ++kend;
+    const int n = static_cast<int>(kend - k);
+    if (th.cps.size() < static_cast<std::size_t>(n)) {
+      th.cps.resize(static_cast<std::size_t>(n));
+      th.accepted.resize(static_cast<std::size_t>(n));
+    }
+    const Vec3 c_B = wst.X_WB.to_body(c);
+    resolve_mesh_contacts(*w.mesh, c_B, R, &L.feature[k], n, th.cps.data(), th.accepted.data());
+    carry_patch_history(L, static_cast<std::size_t>(k), static_cast<std::size_t>(kend), th.accepted.data());
+    for (int q = 0; q < n; ++q) {
+      const std::size_t entry = static_cast<std::size_t>(k + q);
+      if (!th.accepted[q]) {
+        if (L.active[entry]) {
+          clear_history(L, entry);
+          L.active[entry] = 0;
+        }
+        continue;
+      }
+      const ClosestPoint& cp = th.cps[q];
+      WallTouch touch;
+      touch.gap = std::sqrt(cp.dist2);
+      Vec3 n_B = c_B - cp.point;
+      if (touch.gap > 0) {
+        n_B *= 1.0 / touch.gap;
+      } else {  // centre on the surface: use the face normal
+        const int t = L.feature[entry];
+        n_B = normalized(cross(w.mesh->vertex(t, 1) - w.mesh->vertex(t, 0), w.mesh->vertex(t, 2) - w.mesh->vertex(t, 0)));
+      }
+      touch.n = rotate(wst.X_WB.q, n_B);
+      touch.point = wst.X_WB.to_world(cp.point);
+      wall_contact<Law>(model, st, i, c, entry, w, wst, touch, fi, ti, load, th);
+      L.active[entry] = 1;
+    }
+    k = kend;
+  }
+  P.f[i] += fi;
+  P.torque[i] += ti;
+}
+
+template <class Law>
+void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& rep) {
+  Particles& P = st.particles;
+  PairList& L = st.pairs;
+  const int nthreads = static_cast<int>(ws.threads.size());
+  const double dt = model.dt_s;
+  const bool single_material = model.materials.size() == 1;
+  const PairCoeffs& pc0 = model.materials.pair(0, 0);
+
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int tid = omp_get_thread_num();
+    Workspace::Thread& th = ws.threads[static_cast<std::size_t>(tid)];
+    const std::int64_t a = ws.row_begin[tid], b = ws.row_begin[tid + 1];
+    // clear this thread's particles, side buffer and wall loads
+    for (std::int64_t i = a; i < b; ++i) {
+      P.f[i] = {};
+      P.torque[i] = {};
+    }
+    std::fill(th.f.begin(), th.f.end(), Vec3{});
+    std::fill(th.t.begin(), th.t.end(), Vec3{});
+    for (auto& wl : th.wall_loads) wl = {};
+    th.pair_contacts = th.wall_contacts = 0;
+    th.max_overlap_ratio = 0;
+
+    Vec3* const f = P.f.data();
+    Vec3* const tq = P.torque.data();
+    for (std::int64_t i = a; i < b; ++i) {
+      const Vec3 xi = P.x[i], vi = P.v[i], wi = P.omega[i];
+      const double ri = P.radius[i], mi = P.mass[i];
+      const int mati = P.material[i];
+      Vec3 fi, ti;
+      for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+        const std::uint32_t code = L.j[k];
+        const std::size_t j = code & kIndexMask;
+        // d = x_i - x_j (image), n = d / |d| points from j to i
+        const Vec3 d = xi - P.x[j] - ws.image_shift[code >> kImageShift];
+        const double rsum = ri + P.radius[j];
+        const double r2 = norm2(d);
+        if (r2 >= rsum * rsum) {
+          if constexpr (Law::kTangentialHistory) L.xi[k] = {};
+          if constexpr (Law::kRollingHistory) L.m_roll[k] = {};
+          continue;
+        }
+        const double r = std::sqrt(r2);
+        const double rj = P.radius[j], mj = P.mass[j];
+        ContactKinematics kin;
+        kin.n = (1.0 / r) * d;
+        kin.delta = rsum - r;
+        const double ai = ri - 0.5 * kin.delta, aj = rj - 0.5 * kin.delta;  // centre-to-contact arms
+        kin.v_rel = vi - P.v[j] - cross(ai * wi + aj * P.omega[j], kin.n);
+        kin.w_rel = wi - P.omega[j];
+        kin.m_eff = mi * mj / (mi + mj);
+        kin.r_eff = ri * rj / rsum;
+        if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
+        ContactHistory h;
+        if constexpr (Law::kTangentialHistory) h.xi = &L.xi[k];
+        if constexpr (Law::kRollingHistory) h.m_roll = &L.m_roll[k];
+        const PairCoeffs& pc = single_material ? pc0 : model.materials.pair(mati, P.material[j]);
+        const ContactForce cf = Law::eval(pc, kin, dt, h);
+        const Vec3 ftxn = cross(cf.f_t, kin.n);
+        fi += cf.force;
+        ti += ai * ftxn + cf.m_roll;
+        const Vec3 tj = aj * ftxn - cf.m_roll;
+        if (static_cast<std::int64_t>(j) < b) {
+          f[j] -= cf.force;
+          tq[j] += tj;
+        } else {
+          th.f[j - static_cast<std::size_t>(th.lo)] -= cf.force;
+          th.t[j - static_cast<std::size_t>(th.lo)] += tj;
+        }
+        ++th.pair_contacts;
+        th.max_overlap_ratio = std::max(th.max_overlap_ratio, kin.delta / std::min(ri, rj));
+      }
+      f[i] += fi;
+      tq[i] += ti;
+      wall_forces<Law>(model, st, ws, th, static_cast<std::size_t>(i));
+    }
+#pragma omp barrier
+    // add the other threads' contributions to this thread's particles, in thread order
+    if (nthreads > 1) {
+      for (int u = 0; u < nthreads; ++u) {
+        const Workspace::Thread& tu = ws.threads[static_cast<std::size_t>(u)];
+        const std::int64_t lo = std::max(a, tu.lo), hi = std::min(b, tu.hi);
+        for (std::int64_t i = lo; i < hi; ++i) {
+          f[i] += tu.f[static_cast<std::size_t>(i - tu.lo)];
+          tq[i] += tu.t[static_cast<std::size_t>(i - tu.lo)];
+        }
+      }
+    }
+  }
+
+  // totals, in thread order
+  rep.pair_contacts = rep.wall_contacts = 0;
+  rep.max_overlap_ratio = 0;
+  rep.wall_loads.assign(model.walls.size(), WallLoad{});
+  for (const auto& th : ws.threads) {
+    rep.pair_contacts += th.pair_contacts;
+    rep.wall_contacts += th.wall_contacts;
+    rep.max_overlap_ratio = std::max(rep.max_overlap_ratio, th.max_overlap_ratio);
+    for (std::size_t w = 0; w < model.walls.size(); ++w) {
+      rep.wall_loads[w].force_N += th.wall_loads[w].force_N;
+      rep.wall_loads[w].torque_Nm += th.wall_loads[w].torque_Nm;
+    }
+  }
+}
+
+// Elastic energy stored in all contacts (J), from the current geometry and history.
+template <class Law>
+double contact_energy(const Model& model, const State& st, const Workspace& ws) {
+  const Particles& P = st.particles;
+  const PairList& L = st.pairs;
+  double u = 0;
+  const std::size_t n = P.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+      const std::uint32_t code = L.j[k];
+      const std::size_t j = code & kIndexMask;
+      const Vec3 d = P.x[i] - P.x[j] - ws.image_shift[code >> kImageShift];
+      const double rsum = P.radius[i] + P.radius[j];
+      const double r = norm(d);
+      if (r >= rsum) continue;
+      const PairCoeffs& pc = model.materials.pair(P.material[i], P.material[j]);
+      u += Law::energy(pc, P.radius[i] * P.radius[j] / rsum, rsum - r, L.xi.empty() ? nullptr : &L.xi[k],
+                       L.m_roll.empty() ? nullptr : &L.m_roll[k]);
+    }
+    const WallList& W = st.wall_contacts;
+    for (std::int64_t k = W.offset[i]; k < W.offset[i + 1]; ++k) {
+      if (!W.active[k]) continue;
+      const std::uint32_t code = W.wall[k];
+      const Wall& w = model.walls[code & kIndexMask];
+      const WallState& ws_w = st.walls[code & kIndexMask];
+      const Vec3 c = P.x[i] + ws.image_shift[code >> kImageShift];
+      double gap;
+      if (w.kind == Wall::Kind::mesh) {
+        const int t = W.feature[k];
+        const Vec3 c_B = ws_w.X_WB.to_body(c);
+        gap = std::sqrt(closest_point_on_triangle(c_B, w.mesh->vertex(t, 0), w.mesh->vertex(t, 1), w.mesh->vertex(t, 2)).dist2);
+      } else {
+        gap = touch_analytic(w, ws_w, c).gap;
+      }
+      if (gap >= P.radius[i]) continue;
+      const PairCoeffs& pc = model.materials.pair(P.material[i], w.material);
+      u += Law::energy(pc, P.radius[i], P.radius[i] - gap, W.xi.empty() ? nullptr : &W.xi[k],
+                       W.m_roll.empty() ? nullptr : &W.m_roll[k]);
+    }
+  }
+  return u;
+}
+
+}  // namespace augur::dem::detail

@@ -1,0 +1,124 @@
+// The three kinds of data of a DEM run, kept apart (MuJoCo style):
+//   Model     parameters, constant during the run
+//   State     everything that evolves; a checkpoint is exactly this
+//   Workspace scratch the step reuses; never saved, rebuilt on demand
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/insertion.hpp"
+#include "dem/material.hpp"
+#include "dem/particles.hpp"
+#include "dem/region.hpp"
+#include "dem/rng.hpp"
+#include "dem/walls.hpp"
+
+namespace augur::dem {
+
+// Names of the contact-law pieces (see dem/contact/registry.hpp for the choices).
+struct ContactModelSpec {
+  std::string normal = "hertz";
+  std::string damping = "restitution";
+  std::string tangential = "mindlin";
+  std::string rolling = "none";
+};
+
+struct Model {
+  MaterialTable materials;
+  ContactModelSpec contact;
+  Domain domain;
+  Vec3 gravity_m_s2{0, 0, -9.81};
+  double dt_s = 1e-6;
+  double skin_m = 0;        // Verlet skin (0: 0.2 x the largest diameter)
+  std::vector<Wall> walls;
+  std::vector<Inlet> inlets;
+  std::vector<Outlet> outlets;
+  double max_radius_m = 0;  // largest particle radius the run will hold (sets the cell size)
+};
+
+// Image code of a periodic shift: (sx+1) + 3 (sy+1) + 9 (sz+1), s in {-1, 0, 1};
+// packed with an index into the top bits of a uint32.
+constexpr std::uint32_t kImageShift = 27;
+constexpr std::uint32_t kIndexMask = (1u << kImageShift) - 1;
+constexpr std::uint32_t kNoImage = 13;
+inline std::uint32_t pack(std::uint32_t index, std::uint32_t image) { return index | (image << kImageShift); }
+
+// Particle-particle contact candidates (half list, j > i) and their history.
+struct PairList {
+  std::vector<std::int64_t> offset;  // row of particle i: [offset[i], offset[i+1]) (n+1)
+  std::vector<std::uint32_t> j;      // partner index | image code << 27 (npairs)
+  std::vector<Vec3> xi;              // tangential spring displacement (npairs, or empty)
+  std::vector<Vec3> m_roll;          // rolling spring moment (npairs, or empty)
+};
+
+// Particle-wall contact candidates and their history.
+struct WallList {
+  std::vector<std::int64_t> offset;   // (n+1)
+  std::vector<std::uint32_t> wall;    // wall index | image code << 27 (nentries)
+  std::vector<std::int32_t> feature;  // mesh triangle, or -1 (nentries)
+  std::vector<std::uint8_t> active;   // touching at the end of the last step (nentries)
+  std::vector<Vec3> xi;               // (nentries, or empty)
+  std::vector<Vec3> m_roll;           // (nentries, or empty)
+};
+
+// Where every kilogram went.  inserted = present + discharged + lost, always.
+struct MassLedger {
+  double inserted_kg = 0;
+  double discharged_kg = 0;   // through outlets
+  double lost_kg = 0;         // left the domain (or a non-finite state)
+  std::int64_t inserted = 0, discharged = 0, lost = 0;
+  std::vector<double> outlet_kg;       // per outlet
+  std::vector<double> inlet_kg;        // per inlet
+  std::vector<double> inlet_debt_kg;   // per inlet: mass due but not yet placed
+  std::vector<double> inlet_next_diameter_m;  // per inlet: size drawn for the next particle (0: none yet)
+};
+
+struct State {
+  double time_s = 0;
+  std::int64_t step = 0;
+  Particles particles;
+  PairList pairs;
+  WallList wall_contacts;
+  std::vector<WallState> walls;
+  MassLedger ledger;
+  Rng rng;
+  std::int64_t next_id = 0;
+  std::int64_t list_builds = 0;
+  bool lists_valid = false;   // false forces a rebuild before the next force evaluation
+};
+
+// What one step measured (derived; recomputed every step).
+struct StepReport {
+  std::int64_t pair_contacts = 0;
+  std::int64_t wall_contacts = 0;
+  double max_overlap_ratio = 0;     // max delta / radius over contacts
+  std::vector<WallLoad> wall_loads;
+  bool rebuilt = false;
+};
+
+// Scratch: per-thread buffers and the cell grid.  Never checkpointed.
+struct Workspace {
+  struct Thread {
+    std::vector<Vec3> f, t;           // force/torque contributions to particles owned by other threads
+    std::int64_t lo = 0, hi = 0;      // particles [lo, hi) are covered by f, t
+    std::vector<WallLoad> wall_loads;
+    std::int64_t pair_contacts = 0, wall_contacts = 0;
+    double max_overlap_ratio = 0;
+    std::vector<ClosestPoint> cps;        // mesh candidates of one particle
+    std::vector<std::uint8_t> accepted;
+  };
+  std::vector<Thread> threads;
+  std::vector<std::int64_t> row_begin;  // first particle of each thread's range (threads+1)
+  // cell grid of the last build
+  std::vector<std::int32_t> cell_start;
+  std::vector<std::int32_t> order;
+  // previous lists while transferring history
+  PairList old_pairs;
+  WallList old_walls;
+  std::array<Vec3, 27> image_shift{};  // periodic shift of each image code (m)
+};
+
+}  // namespace augur::dem

@@ -1,0 +1,282 @@
+#include "dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "dem/contact/registry.hpp"
+
+namespace augur::dem {
+
+Simulation::Simulation(Model model, std::uint64_t seed) : model_(std::move(model)) {
+  validate();
+  const ContactKernels k = find_contact_kernels(model_.contact);
+  forces_ = k.forces;
+  elastic_energy_ = k.elastic_energy;
+  tangential_history_ = k.tangential_history;
+  rolling_history_ = k.rolling_history;
+  if (model_.skin_m <= 0) model_.skin_m = 0.4 * model_.max_radius_m;
+  state_.rng.reseed(seed);
+  state_.walls.resize(model_.walls.size());
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) {
+    prescribe_motion(model_.walls[w], state_.walls[w], 0.0);
+    state_.walls[w].X_WB_build = state_.walls[w].X_WB;
+    wall_reach_.push_back(model_.walls[w].reach(model_.domain.lo, model_.domain.hi));
+  }
+  state_.ledger.outlet_kg.assign(model_.outlets.size(), 0.0);
+  state_.ledger.inlet_kg.assign(model_.inlets.size(), 0.0);
+  state_.ledger.inlet_debt_kg.assign(model_.inlets.size(), 0.0);
+  state_.ledger.inlet_next_diameter_m.assign(model_.inlets.size(), 0.0);
+  set_threads(1);
+}
+
+void Simulation::validate() const {
+  auto fail = [](const std::string& s) { throw std::invalid_argument(s); };
+  if (!(model_.dt_s > 0)) fail("time step must be positive");
+  if (model_.materials.size() == 0) fail("at least one material is needed");
+  for (int d = 0; d < 3; ++d)
+    if (!(model_.domain.hi[d] > model_.domain.lo[d])) fail("domain: hi must exceed lo on every axis");
+  if (model_.skin_m <= 0 && model_.max_radius_m <= 0) fail("give the neighbour skin or the largest particle radius");
+  for (const auto& w : model_.walls) {
+    if (w.material < 0 || w.material >= model_.materials.size()) fail("wall '" + w.name + "': unknown material");
+    if (w.kind == Wall::Kind::mesh && (!w.mesh || w.mesh->num_triangles() == 0)) fail("wall '" + w.name + "': empty mesh");
+    if (w.kind == Wall::Kind::cylinder && !(w.radius > 0)) fail("wall '" + w.name + "': cylinder radius must be positive");
+  }
+}
+
+void Simulation::set_threads(int n) {
+  threads_ = std::max(1, n);
+  ws_.threads.resize(static_cast<std::size_t>(threads_));
+  if (state_.lists_valid) partition_threads();
+}
+
+// Split the rows into contiguous ranges of about equal work (one unit per
+// particle, per candidate pair and per wall candidate), then size each
+// thread's side buffer for the partners beyond its range.
+void Simulation::partition_threads() {
+  const std::size_t n = state_.particles.size();
+  const PairList& L = state_.pairs;
+  const WallList& W = state_.wall_contacts;
+  ws_.row_begin.assign(static_cast<std::size_t>(threads_) + 1, static_cast<std::int64_t>(n));
+  ws_.row_begin[0] = 0;
+  const double total = static_cast<double>(n + L.j.size() + W.wall.size());
+  int t = 1;
+  for (std::size_t i = 0; i < n && t < threads_; ++i) {
+    const double done = static_cast<double>(i + L.offset[i] + W.offset[i]);
+    while (t < threads_ && done >= total * t / threads_) ws_.row_begin[static_cast<std::size_t>(t++)] = static_cast<std::int64_t>(i);
+  }
+  for (std::size_t k = 0; k < ws_.threads.size(); ++k) {
+    auto& th = ws_.threads[k];
+    const std::int64_t a = ws_.row_begin[k], b = ws_.row_begin[k + 1];
+    std::int64_t hi = b;
+    for (std::int64_t i = a; i < b; ++i)
+      for (std::int64_t q = L.offset[i]; q < L.offset[i + 1]; ++q)
+        hi = std::max<std::int64_t>(hi, static_cast<std::int64_t>(L.j[q] & kIndexMask) + 1);
+    th.lo = b;
+    th.hi = threads_ > 1 ? hi : b;
+    th.f.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
+    th.t.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
+    th.wall_loads.assign(model_.walls.size(), WallLoad{});
+  }
+  const Vec3 len = model_.domain.length();
+  for (std::uint32_t code = 0; code < 27; ++code)
+    ws_.image_shift[code] = {(static_cast<int>(code % 3) - 1) * len.x, (static_cast<int>(code / 3 % 3) - 1) * len.y,
+                             (static_cast<int>(code / 9) - 1) * len.z};
+}
+
+std::size_t Simulation::add_particle(int material, double radius_m, const Vec3& x, const Vec3& v, const Vec3& w) {
+  const double rho = model_.materials.material(material).density_kg_m3;
+  const std::size_t i = state_.particles.add(state_.next_id++, material, radius_m, rho, x, v, w);
+  state_.ledger.inserted_kg += state_.particles.mass[i];
+  ++state_.ledger.inserted;
+  state_.lists_valid = false;
+  return i;
+}
+
+void Simulation::refresh_forces() {
+  rebuild_lists();
+  forces_(model_, state_, ws_, report_);
+  report_.rebuilt = true;
+}
+
+void Simulation::kick(double h) {
+  Particles& P = state_.particles;
+  const Vec3 g = model_.gravity_m_s2;
+  const std::int64_t n = static_cast<std::int64_t>(P.size());
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    P.v[i] += h * (P.inv_mass[i] * P.f[i] + g);
+    P.omega[i] += (h * P.inv_inertia[i]) * P.torque[i];
+  }
+}
+
+double Simulation::drift() {
+  Particles& P = state_.particles;
+  const double dt = model_.dt_s, h = 0.5 * dt;
+  const Vec3 g = model_.gravity_m_s2;
+  const std::int64_t n = static_cast<std::int64_t>(P.size());
+  double d2max = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : d2max)
+  for (std::int64_t i = 0; i < n; ++i) {
+    P.v[i] += h * (P.inv_mass[i] * P.f[i] + g);
+    P.omega[i] += (h * P.inv_inertia[i]) * P.torque[i];
+    P.x[i] += dt * P.v[i];
+    d2max = std::max(d2max, norm2(P.x[i] - P.x_build[i]));
+  }
+  return std::sqrt(d2max);
+}
+
+void Simulation::move_walls() {
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) prescribe_motion(model_.walls[w], state_.walls[w], state_.time_s);
+}
+
+double Simulation::wall_displacement_bound() const {
+  double d = 0;
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) {
+    if (model_.walls[w].motion.kind == WallMotion::Kind::fixed) continue;
+    const WallState& s = state_.walls[w];
+    const double turn = rotation_angle(s.X_WB.q * conj(s.X_WB_build.q));
+    d = std::max(d, norm(s.X_WB.p - s.X_WB_build.p) + turn * wall_reach_[w]);
+  }
+  return d;
+}
+
+void Simulation::remove_sinks() {
+  Particles& P = state_.particles;
+  const std::size_t n = P.size();
+  const Domain& D = model_.domain;
+  // which[i]: 0 keep, 1 lost, 2 + k discharged through outlet k
+  int found = 0;
+  const std::int64_t sn = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : found)
+  for (std::int64_t i = 0; i < sn; ++i) {
+    const Vec3& x = P.x[i];
+    bool out = !std::isfinite(x.x + x.y + x.z) || !D.contains(x);
+    for (const auto& o : model_.outlets) out = out || o.region.contains(x);
+    found += out ? 1 : 0;
+  }
+  if (found == 0) return;
+  std::vector<std::uint8_t> keep(n, 1);
+  MassLedger& M = state_.ledger;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = P.x[i];
+    if (!std::isfinite(x.x + x.y + x.z) || !D.contains(x)) {
+      keep[i] = 0;
+      M.lost_kg += P.mass[i];
+      ++M.lost;
+      continue;
+    }
+    for (std::size_t k = 0; k < model_.outlets.size(); ++k)
+      if (model_.outlets[k].region.contains(x)) {
+        keep[i] = 0;
+        M.discharged_kg += P.mass[i];
+        M.outlet_kg[k] += P.mass[i];
+        ++M.discharged;
+        break;
+      }
+  }
+  P.compact(keep);
+  state_.lists_valid = false;
+}
+
+void Simulation::step() {
+  const double dt = model_.dt_s;
+  if (!state_.lists_valid) refresh_forces();
+  // 1. half kick and drift
+  const double moved = drift();
+  ++state_.step;
+  state_.time_s = static_cast<double>(state_.step) * dt;
+  // 2. walls
+  move_walls();
+  // 3-4. sinks and sources
+  remove_sinks();
+  feed_inlets();
+  // 5. lists
+  const double skin = model_.skin_m;
+  report_.rebuilt = false;
+  if (!state_.lists_valid || 2 * moved > skin || moved + wall_displacement_bound() > skin) {
+    rebuild_lists();
+    report_.rebuilt = true;
+  }
+  // 6. forces at t + dt, 7. second half kick
+  forces_(model_, state_, ws_, report_);
+  kick(0.5 * dt);
+}
+
+double Simulation::particle_mass_kg() const {
+  double m = 0;
+  for (double x : state_.particles.mass) m += x;
+  return m;
+}
+
+Energies Simulation::energies() const {
+  const Particles& P = state_.particles;
+  Energies e;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    e.kinetic_translational_J += 0.5 * P.mass[i] * norm2(P.v[i]);
+    e.kinetic_rotational_J += 0.5 / P.inv_inertia[i] * norm2(P.omega[i]);
+    e.gravitational_J -= P.mass[i] * dot(model_.gravity_m_s2, P.x[i]);
+  }
+  if (state_.lists_valid) e.elastic_J = elastic_energy_(model_, state_, ws_);
+  return e;
+}
+
+void Simulation::restore(State s) {
+  state_ = std::move(s);
+  if (state_.walls.size() != model_.walls.size()) throw std::invalid_argument("checkpoint has a different number of walls");
+  partition_threads();
+}
+
+namespace {
+struct Hasher {
+  std::uint64_t h = 1469598103934665603ULL;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) {
+      h ^= c[k];
+      h *= 1099511628211ULL;
+    }
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    const std::uint64_t n = v.size();
+    bytes(&n, sizeof n);
+    if (!v.empty()) bytes(v.data(), v.size() * sizeof(T));
+  }
+  template <class T>
+  void pod(const T& x) { bytes(&x, sizeof x); }
+};
+}  // namespace
+
+std::uint64_t Simulation::state_hash() const {
+  Hasher H;
+  H.pod(state_.time_s);
+  H.pod(state_.step);
+  const_cast<Particles&>(state_.particles).for_each_field([&](const char*, const auto& f) { H.vec(f); });
+  H.vec(state_.pairs.offset);
+  H.vec(state_.pairs.j);
+  H.vec(state_.pairs.xi);
+  H.vec(state_.pairs.m_roll);
+  H.vec(state_.wall_contacts.offset);
+  H.vec(state_.wall_contacts.wall);
+  H.vec(state_.wall_contacts.feature);
+  H.vec(state_.wall_contacts.active);
+  H.vec(state_.wall_contacts.xi);
+  H.vec(state_.wall_contacts.m_roll);
+  for (const auto& w : state_.walls) {
+    H.pod(w.X_WB);
+    H.pod(w.v_WBo);
+    H.pod(w.w_WB);
+  }
+  H.pod(state_.ledger.inserted_kg);
+  H.pod(state_.ledger.discharged_kg);
+  H.pod(state_.ledger.lost_kg);
+  H.pod(state_.rng.state());
+  H.pod(state_.next_id);
+  return H.h;
+}
+
+}  // namespace augur::dem

@@ -1,0 +1,101 @@
+// Triangle surface meshes for walls: topology, checks, closest-point queries.
+//
+// A mesh is stored in its body frame (metres).  Topology is derived once:
+// every edge and vertex gets an id and the list of triangles that share it,
+// so a sphere touching a shared edge or vertex is resolved to one contact
+// (see `closest_point` and dem/walls.cpp).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/vec3.hpp"
+
+namespace augur::dem {
+
+// Which part of a triangle a closest point lies on.
+enum class Feature : std::uint8_t { face, edge, vertex };
+
+struct ClosestPoint {
+  Vec3 point;        // closest point on the triangle
+  double dist2 = 0;  // squared distance to the query point
+  Feature feature = Feature::face;
+  int local = 0;     // edge k = (v_k, v_{k+1}) or vertex k of the triangle
+};
+
+// Closest point on triangle (a, b, c) to p.  The face is chosen only when the
+// projection lies strictly inside; on or outside an edge the nearest edge or
+// vertex is reported, so neighbouring triangles agree on shared features.
+ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+struct MeshIssue {
+  std::string what;  // e.g. "degenerate triangle"
+  int triangle = -1;
+};
+
+class TriMesh {
+ public:
+  TriMesh() = default;
+  // Builds topology and the query grid; `check` lists problems (empty if none).
+  TriMesh(std::vector<Vec3> vertices, std::vector<std::array<int, 3>> triangles);
+
+  const std::vector<Vec3>& vertices() const { return vertices_; }
+  const std::vector<std::array<int, 3>>& triangles() const { return tris_; }
+  std::size_t num_triangles() const { return tris_.size(); }
+  Vec3 vertex(int t, int k) const { return vertices_[static_cast<std::size_t>(tris_[static_cast<std::size_t>(t)][k])]; }
+
+  // ids of edge k and vertex k of triangle t
+  int edge_id(int t, int k) const { return tri_edges_[static_cast<std::size_t>(t)][k]; }
+  int vertex_id(int t, int k) const { return tris_[static_cast<std::size_t>(t)][k]; }
+  // triangles sharing an edge / a vertex
+  std::pair<const int*, const int*> edge_triangles(int e) const {
+    return {edge_tris_.data() + edge_off_[e], edge_tris_.data() + edge_off_[e + 1]};
+  }
+  std::pair<const int*, const int*> vertex_triangles(int v) const {
+    return {vert_tris_.data() + vert_off_[v], vert_tris_.data() + vert_off_[v + 1]};
+  }
+
+  Vec3 bounds_lo() const { return lo_; }
+  Vec3 bounds_hi() const { return hi_; }
+  double mean_edge_length() const { return mean_edge_; }
+  double max_edge_length() const { return max_edge_; }
+  double min_edge_length() const { return min_edge_; }
+  int num_edges() const { return static_cast<int>(edge_off_.size()) - 1; }
+  int num_open_edges() const { return open_edges_; }
+
+  // Problems that make the mesh unusable as a wall (degenerate or
+  // inconsistently wound triangles, bad indices, non-finite coordinates).
+  const std::vector<MeshIssue>& issues() const { return issues_; }
+
+  // Triangles whose distance to p is below r (appended to out, ascending, unique).
+  void triangles_near(const Vec3& p, double r, std::vector<int>& out) const;
+
+  // Transforms vertices by a uniform scale (unit conversion) and rebuilds.
+  void scale(double s);
+
+ private:
+  void build();
+  std::vector<Vec3> vertices_;
+  std::vector<std::array<int, 3>> tris_;
+  std::vector<std::array<int, 3>> tri_edges_;
+  std::vector<int> edge_off_, edge_tris_;  // CSR: triangles of each edge
+  std::vector<int> vert_off_, vert_tris_;  // CSR: triangles of each vertex
+  std::vector<MeshIssue> issues_;
+  Vec3 lo_, hi_;
+  double mean_edge_ = 0, max_edge_ = 0, min_edge_ = 0;
+  int open_edges_ = 0;
+  // uniform grid over the bounds: triangles overlapping each cell (CSR)
+  Vec3 grid_lo_;
+  double cell_ = 1;
+  int gn_[3] = {1, 1, 1};
+  std::vector<int> cell_off_, cell_tris_;
+};
+
+// Loads STL, OBJ, PLY, ... through assimp; coordinates are multiplied by
+// unit_scale (file units -> metres).  Throws std::runtime_error naming the
+// file on failure.
+TriMesh load_mesh(const std::string& path, double unit_scale);
+
+}  // namespace augur::dem

@@ -1,0 +1,121 @@
+// Walls: analytic planes and cylinders, and triangle meshes; all rigid,
+// each with a pose and twist, each accumulating the wrench the particles
+// exert on it.
+//
+// Geometry lives in the wall's body frame B.  At t = 0 the body frame
+// coincides with the world frame, so a mesh file's coordinates are world
+// coordinates at the start.  Motion moves the frame (pose X_WB, twist).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dem/trimesh.hpp"
+#include "dem/vec3.hpp"
+
+namespace augur::dem {
+
+struct WallMotion {
+  enum class Kind {
+    fixed,      // never moves
+    rotate,     // constant angular speed about a fixed axis
+    translate,  // constant velocity
+    external    // pose and twist set by a coupled model (machine/, coupling/)
+  };
+  Kind kind = Kind::fixed;
+  Vec3 axis_point_m;          // rotate: a point on the axis (world)
+  Vec3 axis{0, 0, 1};         // rotate: unit axis, right-handed
+  double omega_rad_s = 0;     // rotate: angular speed
+  Vec3 velocity_m_s;          // translate
+  double start_s = 0;         // motion begins at this time
+};
+
+struct Wall {
+  enum class Kind { plane, cylinder, mesh };
+  std::string name;
+  Kind kind = Kind::plane;
+  int material = 0;
+  // plane: particles live on the side the normal points to
+  Vec3 point;                 // m, body frame
+  Vec3 normal{0, 0, 1};       // unit, body frame
+  // cylinder: particles inside (a drum) or outside (a shaft)
+  Vec3 axis_point;            // m, body frame
+  Vec3 axis{0, 0, 1};         // unit, body frame
+  double radius = 0;          // m
+  bool inside = true;
+  double extent_lo = -1e300, extent_hi = 1e300;  // axial extent measured from axis_point (m)
+  // mesh
+  std::shared_ptr<const TriMesh> mesh;
+  WallMotion motion;
+  Vec3 moment_point;          // torque reference point, body frame (m)
+
+  static Wall plane(std::string name, const Vec3& point, const Vec3& unit_normal, int material) {
+    Wall w;
+    w.name = std::move(name);
+    w.kind = Kind::plane;
+    w.point = point;
+    w.normal = unit_normal;
+    w.material = material;
+    w.moment_point = point;
+    return w;
+  }
+  static Wall cylinder(std::string name, const Vec3& axis_point, const Vec3& unit_axis, double radius, bool inside,
+                       int material) {
+    Wall w;
+    w.name = std::move(name);
+    w.kind = Kind::cylinder;
+    w.axis_point = axis_point;
+    w.axis = unit_axis;
+    w.radius = radius;
+    w.inside = inside;
+    w.material = material;
+    w.moment_point = axis_point;
+    return w;
+  }
+  static Wall from_mesh(std::string name, std::shared_ptr<const TriMesh> m, int material) {
+    Wall w;
+    w.name = std::move(name);
+    w.kind = Kind::mesh;
+    w.mesh = std::move(m);
+    w.material = material;
+    return w;
+  }
+
+  // Largest distance from the body origin to any surface point the
+  // particles can touch (m); bounds how far a rotation moves the surface.
+  double reach(const Vec3& domain_lo, const Vec3& domain_hi) const;
+};
+
+// Pose and twist of a wall: state.
+struct WallState {
+  Pose X_WB;             // pose of the body frame
+  Vec3 v_WBo;            // velocity of the body origin (m/s)
+  Vec3 w_WB;             // angular velocity (rad/s)
+  Pose X_WB_build;       // pose when the contact candidates were last found
+  double angle_rad = 0;  // rotate: angle turned so far
+
+  // velocity of the wall material at world point p
+  Vec3 velocity_at(const Vec3& p_W) const { return v_WBo + cross(w_WB, p_W - X_WB.p); }
+};
+
+// Force and torque the particles exert on a wall during the last step.
+struct WallLoad {
+  Vec3 force_N;    // world frame
+  Vec3 torque_Nm;  // about the wall's moment point, world frame
+};
+
+// Contact geometry between a sphere and a wall surface, world frame.
+struct WallTouch {
+  Vec3 point;      // contact point on the wall surface
+  Vec3 n;          // unit normal, wall -> sphere centre
+  double gap = 0;  // distance from the surface to the centre (m); overlap = radius - gap
+};
+
+// Analytic walls: nearest surface point to a world point c (planes and cylinders).
+WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c);
+
+// Sets the pose and twist of a wall with prescribed motion at time t.
+void prescribe_motion(const Wall& w, WallState& s, double t);
+
+}  // namespace augur::dem
