@@ -1,1 +1,18 @@
-
+# Default suite: every tests/test_*.cpp is one GoogleTest executable.
+# Long validation runs carry the ctest label `validation` (see CMakePresets.json).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB AUGUR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${AUGUR_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE augur_dem augur_options GTest::gtest_main)
+  if(TARGET augur_app)
+    target_link_libraries(${name} PRIVATE augur_app)
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    AUGUR_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference/data"
+    AUGUR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AUGUR_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
