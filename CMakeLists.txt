@@ -32,6 +32,8 @@ target_compile_options(augur_options INTERFACE
 # floating point stays strict IEEE (no -ffast-math): results are bitwise reproducible.
 
 add_subdirectory(dem)
+add_subdirectory(io)
+add_subdirectory(bench)
 add_subdirectory(app)
 if(AUGUR_BUILD_TESTS)
   enable_testing()

@@ -1,1 +1,199 @@
-int main(){}
+// augur: the command-line tool.  Subcommands dispatch to small functions;
+// each prints its own --help.  Exit codes: 0 ok, 1 failed run, 2 bad input,
+// 130 interrupted (checkpoint written; continue with --resume).
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "app/runner.hpp"
+#include "app/scenario.hpp"
+#include "bench/bench.hpp"
+
+namespace {
+
+using augur::app::kExitBadInput;
+using augur::app::kExitFailed;
+using augur::app::kExitOk;
+
+const char* kMainHelp = R"(augur - coupled DEM / machine simulator for bulk-material handling
+
+usage: augur <command> [options]
+
+commands:
+  run SCENARIO.yaml   run a scenario (augur run --help)
+  bench settle        settle benchmark, Augur vs LAMMPS side by side (augur bench settle --help)
+  check SCENARIO.yaml validate a scenario and print the derived time step, without running
+  version             print the version
+
+Exit codes: 0 success, 1 failed run, 2 bad input, 130 interrupted (a checkpoint was written).
+)";
+
+const char* kRunHelp = R"(usage: augur run SCENARIO.yaml [--out DIR] [--set key=value ...] [--threads N]
+       augur run --resume DIR [--threads N]
+
+Runs a scenario and writes DIR/run.h5 (snapshots, time series), DIR/run.xmf (open in
+ParaView), DIR/series.csv, DIR/summary.json (layout: docs/output_schema.md).
+
+options:
+  --out DIR          output folder (default: runs/<scenario name>)
+  --set key=value    replace a scenario value before validation, e.g. --set time.end_s=0.5
+                     or --set materials[0].poisson_ratio=0.25 (repeatable)
+  --threads N        OpenMP threads for the force loops (default 1); same scenario, seed and
+                     thread count give bitwise-identical results
+  --resume DIR       continue an interrupted run from DIR/checkpoint.bin; the result equals
+                     an uninterrupted run bitwise (with the same thread count)
+  --checkpoint-every S  wall-clock seconds between safety checkpoints (default 600)
+  --quiet            no progress line
+  --help             this text
+
+Ctrl-C or SIGTERM: the step in progress finishes, a checkpoint is written and every file is
+closed valid; exit code 130.
+)";
+
+const char* kCheckHelp = R"(usage: augur check SCENARIO.yaml [--set key=value ...]
+
+Validates the scenario (every key, value and mesh) and prints the time step with its
+Rayleigh and Hertz bounds.  Exit code 0 if valid, 2 with a message naming file, line and key otherwise.
+)";
+
+const char* kBenchHelp = R"(usage: augur bench <case> [options]
+
+cases:
+  settle   4096 spheres settling in a closed box, Augur and LAMMPS in the same invocation,
+           plus scaling with particle count and the 2-thread speed-up (augur bench settle --help)
+)";
+
+bool is_help(const std::string& a) { return a == "--help" || a == "-h" || a == "help"; }
+
+struct BadArgs {
+  std::string msg;
+};
+
+std::string value_of(const std::vector<std::string>& a, std::size_t& i) {
+  if (i + 1 >= a.size()) throw BadArgs{a[i] + " needs a value"};
+  return a[++i];
+}
+
+int parse_int(const std::string& opt, const std::string& v, int lo, int hi) {
+  try {
+    std::size_t used = 0;
+    const int n = std::stoi(v, &used);
+    if (used == v.size() && n >= lo && n <= hi) return n;
+  } catch (const std::exception&) {
+  }
+  throw BadArgs{opt + " " + v + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+}
+
+int cmd_run(const std::vector<std::string>& a) {
+  std::string scenario, out, resume;
+  std::vector<std::string> sets;
+  augur::app::RunOptions opt;
+  opt.threads = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (is_help(a[i])) {
+      std::fputs(kRunHelp, stdout);
+      return kExitOk;
+    } else if (a[i] == "--out") {
+      out = value_of(a, i);
+    } else if (a[i] == "--set") {
+      sets.push_back(value_of(a, i));
+    } else if (a[i] == "--threads") {
+      opt.threads = parse_int("--threads", value_of(a, i), 1, 1024);
+    } else if (a[i] == "--resume") {
+      resume = value_of(a, i);
+    } else if (a[i] == "--checkpoint-every") {
+      opt.checkpoint_interval_s = parse_int("--checkpoint-every", value_of(a, i), 0, 1 << 30);
+    } else if (a[i] == "--quiet") {
+      opt.progress = false;
+    } else if (a[i].rfind("--", 0) == 0) {
+      throw BadArgs{"unknown option " + a[i] + " (see augur run --help)"};
+    } else if (scenario.empty()) {
+      scenario = a[i];
+    } else {
+      throw BadArgs{"one scenario file only (got " + scenario + " and " + a[i] + ")"};
+    }
+  }
+  if (!resume.empty()) {
+    if (!scenario.empty() || !sets.empty() || !out.empty())
+      throw BadArgs{"--resume DIR continues the run in DIR with its saved scenario; give no scenario, --set or --out"};
+    return augur::app::resume_run(resume, opt);
+  }
+  if (scenario.empty()) throw BadArgs{"give a scenario file: augur run SCENARIO.yaml (see augur run --help)"};
+  const augur::app::Scenario sc = augur::app::load_scenario(scenario, sets);
+  opt.out_dir = out.empty() ? "runs/" + sc.name : out;
+  if (opt.threads <= 0) opt.threads = 1;
+  std::fprintf(stderr, "augur: %s: %zu fill(s), dt = %.4g s (bound %.4g s), %.4g s simulated -> %s\n", scenario.c_str(),
+               sc.fills.size(), sc.model.dt_s, sc.step_bound.bound_s, sc.end_s, opt.out_dir.c_str());
+  return augur::app::run_scenario(sc, opt);
+}
+
+int cmd_check(const std::vector<std::string>& a) {
+  std::string scenario;
+  std::vector<std::string> sets;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (is_help(a[i])) {
+      std::fputs(kCheckHelp, stdout);
+      return kExitOk;
+    } else if (a[i] == "--set") {
+      sets.push_back(value_of(a, i));
+    } else if (a[i].rfind("--", 0) == 0) {
+      throw BadArgs{"unknown option " + a[i] + " (see augur check --help)"};
+    } else {
+      scenario = a[i];
+    }
+  }
+  if (scenario.empty()) throw BadArgs{"give a scenario file: augur check SCENARIO.yaml"};
+  const augur::app::Scenario sc = augur::app::load_scenario(scenario, sets);
+  const auto& b = sc.step_bound;
+  std::printf("%s: valid\n  time step %.4g s = %.3f t_R; Rayleigh time t_R = %.4g s, Hertz contact time t_H = %.4g s at %.3g m/s\n"
+              "  bound min(0.5 t_R, t_H/10) = %.4g s; %.0f steps for %.4g s\n",
+              scenario.c_str(), sc.model.dt_s, sc.model.dt_s / b.rayleigh_time_s, b.rayleigh_time_s, b.contact_time_s,
+              b.impact_speed_m_s, b.bound_s, std::ceil(sc.end_s / sc.model.dt_s), sc.end_s);
+  return kExitOk;
+}
+
+int cmd_bench(const std::vector<std::string>& a) {
+  if (a.empty() || is_help(a[0])) {
+    std::fputs(kBenchHelp, a.empty() ? stderr : stdout);
+    return a.empty() ? kExitBadInput : kExitOk;
+  }
+  if (a[0] == "settle") return augur::bench::settle_command(std::vector<std::string>(a.begin() + 1, a.end()));
+  throw BadArgs{"unknown benchmark '" + a[0] + "' (see augur bench --help)"};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::fputs(kMainHelp, stderr);
+    return kExitBadInput;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (is_help(cmd)) {
+      std::fputs(kMainHelp, stdout);
+      return kExitOk;
+    }
+    if (cmd == "version" || cmd == "--version") {
+      std::printf("augur %s\n", AUGUR_VERSION);
+      return kExitOk;
+    }
+    if (cmd == "run") return cmd_run(args);
+    if (cmd == "check") return cmd_check(args);
+    if (cmd == "bench") return cmd_bench(args);
+    throw BadArgs{"unknown command '" + cmd + "' (see augur --help)"};
+  } catch (const BadArgs& e) {
+    std::fprintf(stderr, "augur: %s\n", e.msg.c_str());
+    return kExitBadInput;
+  } catch (const augur::app::ScenarioError& e) {
+    std::fprintf(stderr, "augur: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "augur: run failed: %s\n", e.what());
+    return kExitFailed;
+  }
+}

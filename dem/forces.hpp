@@ -163,40 +163,61 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
     th.pair_contacts = th.wall_contacts = 0;
     th.max_overlap_ratio = 0;
 
+    // raw pointers and local counters: stores into the force arrays cannot then
+    // alias the list bounds or the counters, which stay in registers
     Vec3* const f = P.f.data();
     Vec3* const tq = P.torque.data();
+    const Vec3* const x = P.x.data();
+    const Vec3* const v = P.v.data();
+    const Vec3* const w = P.omega.data();
+    const double* const radius = P.radius.data();
+    const double* const mass = P.mass.data();
+    const std::int32_t* const material = P.material.data();
+    const std::int64_t* const offset = L.offset.data();
+    const std::uint32_t* const partner = L.j.data();
+    Vec3* const hist_xi = L.xi.data();
+    Vec3* const hist_roll = L.m_roll.data();
+    const std::array<Vec3, 27> image_shift = ws.image_shift;
+    Vec3* const side_f = th.f.data();  // side buffers of particles [th.lo, th.hi)
+    Vec3* const side_t = th.t.data();
+    const std::size_t side_lo = static_cast<std::size_t>(th.lo);
+    std::int64_t pair_contacts = 0;
+    double max_overlap_ratio = 0;
     for (std::int64_t i = a; i < b; ++i) {
-      const Vec3 xi = P.x[i], vi = P.v[i], wi = P.omega[i];
-      const double ri = P.radius[i], mi = P.mass[i];
-      const int mati = P.material[i];
+      const Vec3 xi = x[i], vi = v[i], wi = w[i];
+      const double ri = radius[i], mi = mass[i];
+      const int mati = material[i];
       Vec3 fi, ti;
-      for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-        const std::uint32_t code = L.j[k];
+      const std::int64_t kend = offset[i + 1];
+      for (std::int64_t k = offset[i]; k < kend; ++k) {
+        const std::uint32_t code = partner[k];
         const std::size_t j = code & kIndexMask;
         // d = x_i - x_j (image), n = d / |d| points from j to i
-        const Vec3 d = xi - P.x[j] - ws.image_shift[code >> kImageShift];
-        const double rsum = ri + P.radius[j];
+        const Vec3 d = xi - x[j] - image_shift[code >> kImageShift];
+        const double rsum = ri + radius[j];
         const double r2 = norm2(d);
         if (r2 >= rsum * rsum) {
-          if constexpr (Law::kTangentialHistory) L.xi[k] = {};
-          if constexpr (Law::kRollingHistory) L.m_roll[k] = {};
+          if constexpr (Law::kTangentialHistory) hist_xi[k] = {};
+          if constexpr (Law::kRollingHistory) hist_roll[k] = {};
           continue;
         }
+        // 1/r = r (1/r2): the division runs beside the square root, not after it
+        const double inv_r2 = 1.0 / r2;
         const double r = std::sqrt(r2);
-        const double rj = P.radius[j], mj = P.mass[j];
+        const double rj = radius[j], mj = mass[j];
         ContactKinematics kin;
-        kin.n = (1.0 / r) * d;
+        kin.n = (r * inv_r2) * d;
         kin.delta = rsum - r;
         const double ai = ri - 0.5 * kin.delta, aj = rj - 0.5 * kin.delta;  // centre-to-contact arms
-        kin.v_rel = vi - P.v[j] - cross(ai * wi + aj * P.omega[j], kin.n);
-        kin.w_rel = wi - P.omega[j];
+        kin.v_rel = vi - v[j] - cross(ai * wi + aj * w[j], kin.n);
+        kin.w_rel = wi - w[j];
         kin.m_eff = mi * mj / (mi + mj);
         kin.r_eff = ri * rj / rsum;
         if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
         ContactHistory h;
-        if constexpr (Law::kTangentialHistory) h.xi = &L.xi[k];
-        if constexpr (Law::kRollingHistory) h.m_roll = &L.m_roll[k];
-        const PairCoeffs& pc = single_material ? pc0 : model.materials.pair(mati, P.material[j]);
+        if constexpr (Law::kTangentialHistory) h.xi = &hist_xi[k];
+        if constexpr (Law::kRollingHistory) h.m_roll = &hist_roll[k];
+        const PairCoeffs& pc = single_material ? pc0 : model.materials.pair(mati, material[j]);
         const ContactForce cf = Law::eval(pc, kin, dt, h);
         const Vec3 ftxn = cross(cf.f_t, kin.n);
         fi += cf.force;
@@ -206,16 +227,19 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
           f[j] -= cf.force;
           tq[j] += tj;
         } else {
-          th.f[j - static_cast<std::size_t>(th.lo)] -= cf.force;
-          th.t[j - static_cast<std::size_t>(th.lo)] += tj;
+          side_f[j - side_lo] -= cf.force;
+          side_t[j - side_lo] += tj;
         }
-        ++th.pair_contacts;
-        th.max_overlap_ratio = std::max(th.max_overlap_ratio, kin.delta / std::min(ri, rj));
+        ++pair_contacts;
+        const double rmin = std::min(ri, rj);  // divide only for a new maximum
+        if (kin.delta > max_overlap_ratio * rmin) max_overlap_ratio = std::max(max_overlap_ratio, kin.delta / rmin);
       }
       f[i] += fi;
       tq[i] += ti;
       wall_forces<Law>(model, st, ws, th, static_cast<std::size_t>(i));
     }
+    th.pair_contacts += pair_contacts;
+    th.max_overlap_ratio = std::max(th.max_overlap_ratio, max_overlap_ratio);
 #pragma omp barrier
     // add the other threads' contributions to this thread's particles, in thread order
     if (nthreads > 1) {

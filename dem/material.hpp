@@ -42,6 +42,9 @@ struct PairCoeffs {
   double beta = 0;      // ln e / sqrt(ln^2 e + pi^2), <= 0 (0 for e = 1)
   double restitution = 1;
   double kn = 0, kt = 0;  // Hooke stiffnesses (N/m)
+  // sqrt(S_t / S_n) of each normal law, the tangential/normal dashpot ratio of
+  // restitution damping (c ~ sqrt(S m*)): Hertz sqrt(4 G*/E*), Hooke sqrt(k_t/k_n)
+  double damping_ratio_t_hertz = 0, damping_ratio_t_hooke = 0;
 };
 
 inline double damping_beta(double e) {
@@ -63,6 +66,8 @@ inline PairCoeffs combine(const Material& a, const Material& b, const Interactio
   c.beta = damping_beta(in.restitution);
   c.kn = in.normal_stiffness_N_m;
   c.kt = in.tangential_stiffness_N_m > 0 ? in.tangential_stiffness_N_m : 2.0 / 7.0 * in.normal_stiffness_N_m;
+  c.damping_ratio_t_hertz = c.E_star > 0 ? std::sqrt(4.0 * c.G_star / c.E_star) : 0.0;
+  c.damping_ratio_t_hooke = c.kn > 0 ? std::sqrt(c.kt / c.kn) : 0.0;
   return c;
 }
 

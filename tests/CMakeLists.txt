@@ -10,6 +10,9 @@ foreach(src ${AUGUR_TEST_SOURCES})
   if(TARGET augur_app)
     target_link_libraries(${name} PRIVATE augur_app)
   endif()
+  if(TARGET augur_io)
+    target_link_libraries(${name} PRIVATE augur_io)
+  endif()
   target_compile_definitions(${name} PRIVATE
     AUGUR_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference/data"
     AUGUR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -35,12 +35,14 @@ struct ContactLaw {
     const Vec3 v_t = k.v_rel - v_n * k.n;
     Vec3 f_t;
     if constexpr (kTangentialHistory) {
-      const double c_t = Damping::template coeff<Normal>(c, k.m_eff, no.s_t);
-      f_t = Tangential::force(c, no.s_t, c_t, f_n, k.n, v_t, dt, *h.xi);
+      // every registered dashpot has c ~ sqrt(S m*), so c_t = c_n sqrt(S_t/S_n), a constant of the pair
+      const double c_t = c_n * Normal::tangential_damping_ratio(c);
+      f_t = Tangential::force(c, no.s_t, c_t, no.f_el, k.n, v_t, dt, *h.xi);  // Coulomb limit on the elastic force
     }
     // rolling resistance
     Vec3 m_roll;
-    if constexpr (!std::is_same_v<Rolling, NoRolling>) m_roll = Rolling::moment(c, k, f_n, no.s_n, dt, h.m_roll);
+    // (its limit mu_r R* F_n, like the Coulomb limit, on the elastic normal force)
+    if constexpr (!std::is_same_v<Rolling, NoRolling>) m_roll = Rolling::moment(c, k, no.f_el, no.s_n, dt, h.m_roll);
     return {f_n * k.n + f_t, f_t, m_roll, f_n};
   }
 

@@ -29,6 +29,8 @@ struct HertzNormal {
     const double a = std::sqrt(r_eff * delta);
     return {(4.0 / 3.0) * c.E_star * a * delta, 2.0 * c.E_star * a, 8.0 * c.G_star * a};
   }
+  // sqrt(S_t / S_n) = sqrt(4 G* / E*), precomputed
+  static double tangential_damping_ratio(const PairCoeffs& c) { return c.damping_ratio_t_hertz; }
   static double energy(const PairCoeffs& c, double r_eff, double delta) {
     return (8.0 / 15.0) * c.E_star * std::sqrt(r_eff) * delta * delta * std::sqrt(delta);
   }
@@ -44,6 +46,8 @@ struct HookeNormal {
   static NormalOut eval(const PairCoeffs& c, double /*r_eff*/, double delta) {
     return {c.kn * delta, c.kn, c.kt};
   }
+  // sqrt(S_t / S_n) = sqrt(k_t / k_n), precomputed
+  static double tangential_damping_ratio(const PairCoeffs& c) { return c.damping_ratio_t_hooke; }
   static double energy(const PairCoeffs& c, double /*r_eff*/, double delta) {
     return 0.5 * c.kn * delta * delta;
   }

@@ -9,25 +9,34 @@
 namespace augur::dem {
 
 // Mindlin no-slip spring with displacement history and a Coulomb limit
-// (Mindlin 1949; Di Renzo & Di Maio 2004; LAMMPS granular "tangential mindlin").
+// (Mindlin 1949; Di Renzo & Di Maio 2004; YADE Law2_ScGeom_MindlinPhys_Mindlin).
 //   xi  <- rotate(xi) + v_t dt             history turned into the current tangent plane
 //   F_t  = -S_t xi - c_t v_t               spring (S_t from the normal law) + dashpot
-//   |F_t| <= mu F_n                        Coulomb: at the limit F_t is scaled to mu F_n and
-//   xi   = -(F_t + c_t v_t) / S_t          the history is reset to match (no stored excess)
+//   |F_t| <= mu F_el                       Coulomb: at the limit F_t is scaled to mu F_el,
+//   xi   = -F_t / S_t                      the spring alone carries it (dashpot off while sliding)
+// F_el is the elastic normal force (the caller passes it), as in YADE: the
+// dashpot force is large at first touch and negative (tension) before
+// separation, but its impulse over a contact is zero (c_n depends on the
+// overlap only), so a sliding contact transmits exactly mu times the normal
+// impulse m*(1 + e) v_n, the rigid-body result (Chung & Ooi tests 4-6, 8).
+// The spring, not spring + dashpot, is reset to the limit: resetting
+// xi = -(F_t + c_t v_t)/S_t (LAMMPS form) stores a reversed spring whenever
+// the dashpot alone exceeds the limit (first touch), which then pushes the
+// contact along its slip direction as S_t grows with the overlap.
 struct MindlinTangential {
   static constexpr const char* kName = "mindlin";
   static constexpr bool kHasHistory = true;
 
-  static Vec3 force(const PairCoeffs& c, double s_t, double c_t, double f_n, const Vec3& n,
+  static Vec3 force(const PairCoeffs& c, double s_t, double c_t, double f_n_elastic, const Vec3& n,
                     const Vec3& v_t, double dt, Vec3& xi) {
     rotate_into_tangent_plane(xi, n);
     xi += dt * v_t;
     Vec3 f_t = -s_t * xi - c_t * v_t;
-    const double limit = c.mu * (f_n > 0.0 ? f_n : 0.0);
+    const double limit = c.mu * (f_n_elastic > 0.0 ? f_n_elastic : 0.0);
     const double ft2 = norm2(f_t);
     if (ft2 > limit * limit) {
       f_t *= limit / std::sqrt(ft2);
-      xi = (s_t > 0.0 ? -1.0 / s_t : 0.0) * (f_t + c_t * v_t);
+      xi = (s_t > 0.0 ? -1.0 / s_t : 0.0) * f_t;
     }
     return f_t;
   }

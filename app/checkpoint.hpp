@@ -1,0 +1,17 @@
+// Checkpoints: the whole dem::State in one binary file, written atomically
+// (temporary file, then rename), so a resumed run continues bitwise where
+// the interrupted one stopped.  Neighbour lists, contact history and the
+// forces of the last step are part of the state and are saved with it.
+#pragma once
+
+#include <string>
+
+#include "dem/model.hpp"
+
+namespace augur::app {
+
+void write_checkpoint(const std::string& path, const dem::State& s);
+// Throws std::runtime_error naming the file if it is missing, truncated or not a checkpoint.
+dem::State read_checkpoint(const std::string& path);
+
+}  // namespace augur::app

@@ -1,0 +1,332 @@
+#include "app/runner.hpp"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "app/checkpoint.hpp"
+#include "dem/simulation.hpp"
+#include "io/run_output.hpp"
+
+namespace augur::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// --- interruption -------------------------------------------------------------
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+struct SignalGuard {
+  struct sigaction old_int {}, old_term {};
+  SignalGuard() {
+    g_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+std::string hex(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", x);
+  return buf;
+}
+double unhex(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+// --- the run ------------------------------------------------------------------
+
+// Time-series columns: fixed ones, then per outlet and per wall.
+std::vector<io::Column> series_columns(const dem::Model& m) {
+  std::vector<io::Column> c = {{"time_s", "s"},
+                               {"step", "1"},
+                               {"particles", "1"},
+                               {"kinetic_energy_J", "J"},
+                               {"rotational_energy_J", "J"},
+                               {"potential_energy_J", "J"},
+                               {"elastic_energy_J", "J"},
+                               {"pair_contacts", "1"},
+                               {"wall_contacts", "1"},
+                               {"max_overlap_ratio", "1"},
+                               {"mass_present_kg", "kg"},
+                               {"mass_inserted_kg", "kg"},
+                               {"mass_discharged_kg", "kg"},
+                               {"mass_lost_kg", "kg"}};
+  for (const auto& o : m.outlets) {
+    c.push_back({"outlet." + o.name + ".discharged_kg", "kg"});
+    c.push_back({"outlet." + o.name + ".mass_flow_kg_s", "kg/s"});
+  }
+  const char* xyz[3] = {"x", "y", "z"};
+  for (const auto& w : m.walls) {
+    for (int d = 0; d < 3; ++d) c.push_back({"wall." + w.name + ".force_" + xyz[d] + "_N", "N"});
+    for (int d = 0; d < 3; ++d) c.push_back({"wall." + w.name + ".torque_" + xyz[d] + "_Nm", "N m"});
+  }
+  return c;
+}
+
+class Runner {
+ public:
+  Runner(const Scenario& sc, const RunOptions& opt, fs::path dir) : sc_(sc), opt_(opt), dir_(std::move(dir)) {}
+
+  int start() {
+    try {
+      sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(sc_.path + ": " + e.what());
+    }
+    sim_->set_threads(opt_.threads);
+    for (std::size_t k = 0; k < sc_.fills.size(); ++k) {
+      try {
+        sim_->fill(sc_.fills[k]);
+      } catch (const dem::InsertionError& e) {
+        throw ScenarioError(fill_location(sc_, k) + ": " + e.what());
+      }
+    }
+    sim_->refresh_forces();
+    fs::create_directories(dir_);
+    io::write_file_atomic(dir_ / "scenario.yaml", sc_.text);
+    io::write_file_atomic(dir_ / "source_path.txt", fs::absolute(sc_.path).string());
+    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, series_columns(sc_.model)));
+    last_outlet_kg_.assign(sc_.model.outlets.size(), 0.0);
+    last_row_time_s_ = 0;
+    record(true);
+    return loop();
+  }
+
+  int resume() {
+    const dem::State s = read_checkpoint((dir_ / "checkpoint.bin").string());
+    YAML::Node meta = YAML::LoadFile((dir_ / "checkpoint.json").string());
+    sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
+    sim_->set_threads(opt_.threads);
+    sim_->restore(s);
+    last_row_time_s_ = unhex(meta["last_row_time_s"].as<std::string>());
+    for (const auto& v : meta["last_outlet_kg"]) last_outlet_kg_.push_back(unhex(v.as<std::string>()));
+    if (last_outlet_kg_.size() != sc_.model.outlets.size()) throw std::runtime_error("checkpoint.json does not match the scenario");
+    out_.emplace(io::RunOutput::reopen(dir_, s.step));
+    std::fprintf(stderr, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(),
+                 static_cast<long long>(s.step), s.time_s);
+    return loop();
+  }
+
+ private:
+  int loop() {
+    SignalGuard guard;
+    const double dt = sc_.model.dt_s;
+    const std::int64_t total = std::max<std::int64_t>(1, std::llround(std::ceil(sc_.end_s / dt - 1e-9)));
+    const std::int64_t every_row = std::max<std::int64_t>(1, std::llround(sc_.series_interval_s / dt));
+    const std::int64_t every_snap = sc_.snapshot_interval_s > 0 ? std::max<std::int64_t>(1, std::llround(sc_.snapshot_interval_s / dt)) : 0;
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    auto last_progress = t0, last_checkpoint = t0;
+    const std::int64_t step0 = sim_->state().step;
+    double particle_steps = 0;
+    const bool tty = isatty(STDERR_FILENO);
+    int status = kExitOk;
+    while (sim_->state().step < total) {
+      sim_->step();
+      particle_steps += static_cast<double>(sim_->state().particles.size());
+      const std::int64_t k = sim_->state().step;
+      const bool last = k == total;
+      record(false, k % every_row == 0 || last, (every_snap && k % every_snap == 0) || last);
+      const auto now = clock::now();
+      const double wall = std::chrono::duration<double>(now - t0).count();
+      if (opt_.progress && (std::chrono::duration<double>(now - last_progress).count() > (tty ? 1.0 : 10.0) || last)) {
+        last_progress = now;
+        const double rate = static_cast<double>(k - step0) / std::max(wall, 1e-9);
+        std::fprintf(stderr, "%st = %.4g / %.4g s  step %lld/%lld  %.3g steps/s  %.3g particle-steps/s  N = %zu  ETA %s%s",
+                     tty ? "\r" : "", sim_->state().time_s, sc_.end_s, static_cast<long long>(k),
+                     static_cast<long long>(total), rate, particle_steps / std::max(wall, 1e-9),
+                     sim_->state().particles.size(), clock_text(static_cast<double>(total - k) / rate).c_str(),
+                     tty ? "   " : "\n");
+        std::fflush(stderr);
+      }
+      const bool asked = opt_.interrupt_after_steps >= 0 && k - step0 >= opt_.interrupt_after_steps;
+      if (g_signal.load() != 0 || asked) {
+        if (!last) status = kExitInterrupted;
+        break;
+      }
+      if (opt_.checkpoint_interval_s > 0 && std::chrono::duration<double>(now - last_checkpoint).count() > opt_.checkpoint_interval_s) {
+        last_checkpoint = now;
+        checkpoint();
+      }
+    }
+    if (opt_.progress && tty) std::fprintf(stderr, "\n");
+    checkpoint();
+    const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+    write_summary(status == kExitOk ? "completed" : "interrupted", wall, particle_steps, sim_->state().step - step0);
+    out_->close();
+    if (status == kExitInterrupted)
+      std::fprintf(stderr, "augur: interrupted at step %lld; checkpoint written. Continue with: augur run --resume %s\n",
+                   static_cast<long long>(sim_->state().step), dir_.c_str());
+    return status;
+  }
+
+  // One series row (and a snapshot) of the current state.
+  void record(bool first, bool row = true, bool snap = true) {
+    const dem::State& s = sim_->state();
+    if (first) snap = row = true;
+    if (snap) out_->write_snapshot(s);
+    if (!row) return;
+    const dem::Energies e = sim_->energies();
+    const dem::StepReport& r = sim_->report();
+    const dem::MassLedger& L = s.ledger;
+    std::vector<double> v = {s.time_s,
+                             static_cast<double>(s.step),
+                             static_cast<double>(s.particles.size()),
+                             e.kinetic_translational_J,
+                             e.kinetic_rotational_J,
+                             e.gravitational_J,
+                             e.elastic_J,
+                             static_cast<double>(r.pair_contacts),
+                             static_cast<double>(r.wall_contacts),
+                             r.max_overlap_ratio,
+                             sim_->particle_mass_kg(),
+                             L.inserted_kg,
+                             L.discharged_kg,
+                             L.lost_kg};
+    const double dt_row = s.time_s - last_row_time_s_;
+    for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k) {
+      v.push_back(L.outlet_kg[k]);
+      v.push_back(dt_row > 0 ? (L.outlet_kg[k] - last_outlet_kg_[k]) / dt_row : 0.0);
+      last_outlet_kg_[k] = L.outlet_kg[k];
+    }
+    for (std::size_t w = 0; w < sc_.model.walls.size(); ++w) {
+      const dem::WallLoad load = w < r.wall_loads.size() ? r.wall_loads[w] : dem::WallLoad{};
+      for (int d = 0; d < 3; ++d) v.push_back(load.force_N[d]);
+      for (int d = 0; d < 3; ++d) v.push_back(load.torque_Nm[d]);
+    }
+    last_row_time_s_ = s.time_s;
+    out_->append_row(v);
+  }
+
+  void checkpoint() {
+    out_->flush();
+    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state());
+    io::JsonValue::Array outlets;
+    for (double x : last_outlet_kg_) outlets.emplace_back(hex(x));
+    io::write_json(dir_ / "checkpoint.json",
+                   io::JsonValue::Object{{"step", sim_->state().step},
+                                         {"time_s", sim_->state().time_s},
+                                         {"threads", opt_.threads},
+                                         {"last_row_time_s", hex(last_row_time_s_)},
+                                         {"last_outlet_kg", outlets}});
+  }
+
+  void write_summary(const std::string& status, double wall_s, double particle_steps, std::int64_t steps) {
+    const dem::State& s = sim_->state();
+    const dem::MassLedger& L = s.ledger;
+    const double present = sim_->particle_mass_kg();
+    const dem::Energies e = sim_->energies();
+    io::JsonValue::Object outlets, walls;
+    for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
+      outlets.emplace_back(sc_.model.outlets[k].name,
+                           io::JsonValue::Object{{"discharged_kg", L.outlet_kg[k]},
+                                                 {"mean_mass_flow_kg_s", s.time_s > 0 ? L.outlet_kg[k] / s.time_s : 0.0}});
+    const dem::StepReport& r = sim_->report();
+    for (std::size_t w = 0; w < sc_.model.walls.size() && w < r.wall_loads.size(); ++w) {
+      const dem::WallLoad& l = r.wall_loads[w];
+      walls.emplace_back(sc_.model.walls[w].name,
+                         io::JsonValue::Object{{"force_N", io::JsonValue::Array{l.force_N.x, l.force_N.y, l.force_N.z}},
+                                               {"torque_Nm", io::JsonValue::Array{l.torque_Nm.x, l.torque_Nm.y, l.torque_Nm.z}}});
+    }
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim_->state_hash()));
+    const StepBound& b = sc_.step_bound;
+    io::write_summary_json(
+        dir_ / "summary.json",
+        io::JsonValue::Object{
+            {"scenario", sc_.name},
+            {"status", status},
+            {"seed", static_cast<std::int64_t>(sc_.seed)},
+            {"threads", opt_.threads},
+            {"step", s.step},
+            {"simulated_time_s", s.time_s},
+            {"time_step_s", sc_.model.dt_s},
+            {"rayleigh_time_s", b.rayleigh_time_s},
+            {"hertz_contact_time_s", b.contact_time_s},
+            {"time_step_bound_s", b.bound_s},
+            {"wall_time_s", wall_s},
+            {"steps_per_s", static_cast<double>(steps) / std::max(wall_s, 1e-9)},
+            {"particle_steps_per_s", particle_steps / std::max(wall_s, 1e-9)},
+            {"particles", static_cast<std::int64_t>(s.particles.size())},
+            {"pair_contacts", r.pair_contacts},
+            {"wall_contacts", r.wall_contacts},
+            {"neighbour_list_builds", s.list_builds},
+            {"kinetic_energy_J", e.kinetic_translational_J + e.kinetic_rotational_J},
+            {"mass",
+             io::JsonValue::Object{{"inserted_kg", L.inserted_kg},
+                                   {"present_kg", present},
+                                   {"discharged_kg", L.discharged_kg},
+                                   {"lost_kg", L.lost_kg},
+                                   {"lost_particles", L.lost},
+                                   {"closure_error_kg", L.inserted_kg - present - L.discharged_kg - L.lost_kg}}},
+            {"outlets", outlets},
+            {"walls_final", walls},
+            {"state_hash", std::string(hash)}});
+    if (L.lost > 0)
+      std::fprintf(stderr, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",
+                   static_cast<long long>(L.lost), L.lost_kg);
+  }
+
+  const Scenario& sc_;
+  RunOptions opt_;
+  fs::path dir_;
+  std::unique_ptr<dem::Simulation> sim_;
+  std::optional<io::RunOutput> out_;
+  std::vector<double> last_outlet_kg_;
+  double last_row_time_s_ = 0;
+};
+
+}  // namespace
+
+int run_scenario(const Scenario& sc, const RunOptions& opt) {
+  Runner r(sc, opt, opt.out_dir);
+  return r.start();
+}
+
+int resume_run(const std::string& dir, RunOptions opt) {
+  const fs::path d(dir);
+  for (const char* f : {"scenario.yaml", "source_path.txt", "checkpoint.bin", "checkpoint.json", "run.h5"})
+    if (!fs::exists(d / f))
+      throw ScenarioError(dir + ": cannot resume: " + f + " is missing; expected the output folder of an earlier augur run");
+  std::ifstream t(d / "scenario.yaml"), p(d / "source_path.txt");
+  std::stringstream text;
+  text << t.rdbuf();
+  std::string source;
+  std::getline(p, source);
+  const Scenario sc = parse_scenario(text.str(), source);
+  const YAML::Node meta = YAML::LoadFile((d / "checkpoint.json").string());
+  const int saved = meta["threads"].as<int>();
+  if (opt.threads <= 0) opt.threads = saved;
+  if (opt.threads != saved)
+    std::fprintf(stderr, "augur: note: resuming with %d threads, the run used %d; results stay valid but are not bitwise "
+                 "identical to an uninterrupted run\n", opt.threads, saved);
+  opt.out_dir = dir;
+  Runner r(sc, opt, d);
+  return r.resume();
+}
+
+}  // namespace augur::app

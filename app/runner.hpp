@@ -1,0 +1,39 @@
+// Running a scenario: fills, the time loop with output, progress, and
+// interruption (SIGINT / SIGTERM finish the step, checkpoint, close files).
+//
+// Files in the output folder (docs/output_schema.md):
+//   scenario.yaml   the scenario as run (after --set overrides)
+//   run.h5, run.xmf, series.csv   snapshots and time series (io/run_output.hpp)
+//   summary.json    key figures of the run
+//   checkpoint.bin, checkpoint.json   state to resume from (augur run --resume DIR)
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "app/scenario.hpp"
+
+namespace augur::app {
+
+// Exit codes of augur.
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitInterrupted = 130;
+
+struct RunOptions {
+  std::string out_dir = "out";
+  int threads = 1;
+  bool progress = true;
+  // stop as if interrupted after this many steps of this invocation (tests; -1: never)
+  std::int64_t interrupt_after_steps = -1;
+  // wall-clock seconds between safety checkpoints (0: only at the end or on interruption)
+  double checkpoint_interval_s = 600;
+};
+
+// Runs a scenario from the start; returns an exit code.  Throws ScenarioError on bad input.
+int run_scenario(const Scenario& sc, const RunOptions& opt);
+// Continues the run in dir from its checkpoint (threads default to the saved count when opt.threads <= 0).
+int resume_run(const std::string& dir, RunOptions opt);
+
+}  // namespace augur::app

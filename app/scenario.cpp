@@ -1,0 +1,723 @@
+#include "app/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <set>
+#include <limits>
+#include <sstream>
+#include <variant>
+
+#include "dem/contact/registry.hpp"
+#include "dem/trimesh.hpp"
+
+namespace augur::app {
+namespace {
+
+using augur::Vec3;
+
+// Where values come from: the file, and the keys replaced on the command line.
+struct Source {
+  std::string file;
+  std::set<std::string> overridden;  // key paths given with --set
+};
+
+std::string show(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "(nothing)";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a mapping";
+}
+
+// One YAML mapping being read.  Every key asked for, present or not, becomes
+// known, so finish() can name the keys that were not expected.
+class Obj {
+ public:
+  Obj(const Source& src, YAML::Node node, std::string path, const YAML::Node& parent_for_line = YAML::Node())
+      : src_(src), n_(std::move(node)), path_(std::move(path)) {
+    if (!n_.IsMap()) fail_at(n_.IsDefined() ? n_ : parent_for_line, path_, show(n_), "a mapping of keys");
+  }
+
+  const std::string& path() const { return path_; }
+  std::string key_path(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  bool has(const std::string& k) {
+    known_.insert(k);
+    return n_[k].IsDefined() && !n_[k].IsNull();
+  }
+  YAML::Node node(const std::string& k) {
+    known_.insert(k);
+    return n_[k];
+  }
+  int line() const { return n_.Mark().line + 1; }
+
+  [[noreturn]] void fail(const std::string& k, const std::string& expected) {
+    fail_at(n_[k].IsDefined() ? n_[k] : n_, key_path(k), show(n_[k]), expected);
+  }
+  [[noreturn]] void fail_at(const YAML::Node& where, const std::string& key, const std::string& value,
+                            const std::string& expected) const {
+    throw ScenarioError(location(where, key) + ": " + key + ": " + value + "; expected " + expected);
+  }
+  std::string location(const YAML::Node& where, const std::string& key) const {
+    for (const auto& o : src_.overridden)
+      if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0) return "--set " + o;
+    const int line = where.IsDefined() ? where.Mark().line : -1;
+    return line >= 0 ? src_.file + ":" + std::to_string(line + 1) : src_.file;
+  }
+
+  // --- scalars ---------------------------------------------------------------
+  double num(const std::string& k, const std::string& expected, const std::function<bool(double)>& ok) {
+    if (!has(k)) fail(k, "a number (required): " + expected);
+    return num_value(k, expected, ok);
+  }
+  double num(const std::string& k, double dflt, const std::string& expected, const std::function<bool(double)>& ok) {
+    return has(k) ? num_value(k, expected, ok) : dflt;
+  }
+  std::int64_t integer(const std::string& k, std::int64_t dflt, std::int64_t lo, std::int64_t hi) {
+    if (!has(k)) return dflt;
+    const YAML::Node v = node(k);
+    long long x = 0;
+    const std::string expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v.IsScalar() || !YAML::convert<long long>::decode(v, x) || x < lo || x > hi) fail(k, expected);
+    return x;
+  }
+  bool boolean(const std::string& k, bool dflt) {
+    if (!has(k)) return dflt;
+    bool b = false;
+    if (!node(k).IsScalar() || !YAML::convert<bool>::decode(node(k), b)) fail(k, "true or false");
+    return b;
+  }
+  std::string str(const std::string& k, const std::string& dflt, bool required = false) {
+    if (!has(k)) {
+      if (required) fail(k, "a string (required)");
+      return dflt;
+    }
+    if (!node(k).IsScalar()) fail(k, "a string");
+    return node(k).Scalar();
+  }
+  std::string choice(const std::string& k, const std::string& dflt, const std::vector<std::string>& options) {
+    const std::string s = str(k, dflt);
+    if (std::find(options.begin(), options.end(), s) == options.end()) fail(k, "one of " + join(options));
+    return s;
+  }
+  Vec3 vec3(const std::string& k, const Vec3& dflt, bool required = false) {
+    if (!has(k)) {
+      if (required) fail(k, "a list of three numbers [x, y, z] (required)");
+      return dflt;
+    }
+    const YAML::Node v = node(k);
+    Vec3 out;
+    if (!v.IsSequence() || v.size() != 3) fail(k, "a list of three numbers [x, y, z]");
+    for (int d = 0; d < 3; ++d) {
+      double x = 0;
+      if (!v[d].IsScalar() || !YAML::convert<double>::decode(v[d], x) || !std::isfinite(x))
+        fail_at(v[d], key_path(k) + "[" + std::to_string(d) + "]", show(v[d]), "a finite number");
+      out[d] = x;
+    }
+    return out;
+  }
+  Vec3 direction(const std::string& k, const Vec3& dflt, bool required = false) {
+    const Vec3 a = vec3(k, dflt, required);
+    if (!(augur::norm(a) > 1e-12)) fail(k, "a non-zero direction");
+    return augur::normalized(a);
+  }
+  std::vector<double> numbers(const std::string& k, const std::string& expected, const std::function<bool(double)>& ok) {
+    const YAML::Node v = node(k);
+    if (!v.IsSequence() || v.size() == 0) fail(k, "a non-empty list of numbers, each " + expected);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      double x = 0;
+      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], x) || !std::isfinite(x) || !ok(x))
+        fail_at(v[i], key_path(k) + "[" + std::to_string(i) + "]", show(v[i]), expected);
+      out.push_back(x);
+    }
+    return out;
+  }
+  // A list of mappings under k (possibly absent).
+  std::vector<Obj> list(const std::string& k, bool required = false) {
+    std::vector<Obj> out;
+    if (!has(k)) {
+      if (required) fail(k, "a list (required)");
+      return out;
+    }
+    const YAML::Node v = node(k);
+    if (!v.IsSequence()) fail(k, "a list");
+    for (std::size_t i = 0; i < v.size(); ++i) out.emplace_back(src_, v[i], key_path(k) + "[" + std::to_string(i) + "]", v);
+    return out;
+  }
+  Obj child(const std::string& k, bool required) {
+    if (!has(k)) {
+      if (required) fail(k, "a mapping (required)");
+      return Obj(src_, YAML::Node(YAML::NodeType::Map), key_path(k));
+    }
+    return Obj(src_, node(k), key_path(k), n_);
+  }
+
+  // Every key present must have been asked for.
+  void finish() const {
+    for (const auto& kv : n_) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      if (!known_.count(k)) {
+        std::vector<std::string> names(known_.begin(), known_.end());
+        throw ScenarioError(location(kv.first, key_path(k)) + ": " + key_path(k) + ": unknown key; expected one of " +
+                            join(names));
+      }
+    }
+  }
+
+  static std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    return s;
+  }
+
+ private:
+  double num_value(const std::string& k, const std::string& expected, const std::function<bool(double)>& ok) {
+    const YAML::Node v = node(k);
+    double x = 0;
+    if (!v.IsScalar() || !YAML::convert<double>::decode(v, x) || !std::isfinite(x)) fail(k, "a number: " + expected);
+    if (!ok(x)) fail(k, expected);
+    return x;
+  }
+
+  const Source& src_;
+  YAML::Node n_;
+  std::string path_;
+  std::set<std::string> known_;
+};
+
+const auto positive = [](double x) { return x > 0; };
+const auto non_negative = [](double x) { return x >= 0; };
+const auto any = [](double) { return true; };
+
+// --- pieces -------------------------------------------------------------------
+
+dem::Region read_region(Obj& parent, const std::string& key) {
+  Obj r = parent.child(key, true);
+  const bool box = r.has("box"), cyl = r.has("cylinder");
+  if (box == cyl) r.fail("box", "exactly one of 'box' or 'cylinder' under " + r.path());
+  dem::Region out;
+  if (box) {
+    Obj b = r.child("box", true);
+    const Vec3 lo = b.vec3("lo_m", {}, true), hi = b.vec3("hi_m", {}, true);
+    for (int d = 0; d < 3; ++d)
+      if (!(hi[d] > lo[d])) b.fail("hi_m", "every component larger than lo_m's");
+    b.finish();
+    out = dem::Region::box(lo, hi);
+  } else {
+    Obj c = r.child("cylinder", true);
+    const Vec3 base = c.vec3("base_m", {}, true);
+    const Vec3 axis = c.direction("axis", {0, 0, 1});
+    const double radius = c.num("radius_m", "a radius > 0 (m)", positive);
+    const double height = c.num("height_m", "a height > 0 (m)", positive);
+    c.finish();
+    out = dem::Region::cylinder(base, axis, radius, height);
+  }
+  r.finish();
+  return out;
+}
+
+dem::SizeDistribution read_size(Obj& parent) {
+  Obj s = parent.child("size", true);
+  dem::SizeDistribution d;
+  int kinds = 0;
+  if (s.has("diameter_m")) {
+    ++kinds;
+    d.kind = dem::SizeDistribution::Kind::fixed;
+    d.diameter_m = s.num("diameter_m", "a diameter > 0 (m)", positive);
+  }
+  if (s.has("uniform")) {
+    ++kinds;
+    Obj u = s.child("uniform", true);
+    d.kind = dem::SizeDistribution::Kind::uniform;
+    d.min_m = u.num("min_m", "a diameter > 0 (m)", positive);
+    d.max_m = u.num("max_m", "a diameter >= min_m (m)", [&](double x) { return x >= d.min_m; });
+    u.finish();
+  }
+  if (s.has("normal")) {
+    ++kinds;
+    Obj u = s.child("normal", true);
+    d.kind = dem::SizeDistribution::Kind::normal;
+    d.mean_m = u.num("mean_m", "a mean diameter > 0 (m)", positive);
+    d.std_m = u.num("std_m", "a standard deviation >= 0 (m)", non_negative);
+    d.min_m = u.num("min_m", std::max(d.mean_m - 3 * d.std_m, 0.5 * d.mean_m), "a diameter in (0, mean_m] (m)",
+                    [&](double x) { return x > 0 && x <= d.mean_m; });
+    d.max_m = u.num("max_m", d.mean_m + 3 * d.std_m, "a diameter >= mean_m (m)", [&](double x) { return x >= d.mean_m; });
+    u.finish();
+  }
+  if (s.has("list")) {
+    ++kinds;
+    Obj u = s.child("list", true);
+    d.kind = dem::SizeDistribution::Kind::list;
+    d.values_m = u.numbers("diameters_m", "a diameter > 0 (m)", positive);
+    const bool by_number = u.has("number_fractions"), by_mass = u.has("mass_fractions");
+    if (by_number == by_mass) u.fail("number_fractions", "exactly one of number_fractions or mass_fractions");
+    const std::string key = by_number ? "number_fractions" : "mass_fractions";
+    std::vector<double> f = u.numbers(key, "a fraction >= 0", non_negative);
+    if (f.size() != d.values_m.size()) u.fail(key, std::to_string(d.values_m.size()) + " fractions, one per diameter");
+    double sum = 0;
+    for (double x : f) sum += x;
+    if (std::fabs(sum - 1) > 1e-6) u.fail(key, "fractions that sum to 1 (they sum to " + std::to_string(sum) + ")");
+    d.fractions = by_number ? f : dem::SizeDistribution::mass_to_number_fractions(d.values_m, f);
+    u.finish();
+  }
+  if (kinds != 1) s.fail("diameter_m", "exactly one of diameter_m, uniform, normal or list under " + s.path());
+  s.finish();
+  return d;
+}
+
+int read_material_ref(Obj& o, const dem::MaterialTable& t, const std::string& key = "material") {
+  const std::string name = o.str(key, "", true);
+  const int id = t.find(name);
+  if (id < 0) {
+    std::vector<std::string> names;
+    for (int i = 0; i < t.size(); ++i) names.push_back(t.material(i).name);
+    o.fail(key, "a material defined under materials: " + Obj::join(names));
+  }
+  return id;
+}
+
+dem::Interaction read_interaction(Obj& o, const dem::Interaction& base, bool hooke) {
+  dem::Interaction in = base;
+  in.friction = o.num("friction", base.friction, "a sliding friction coefficient >= 0", non_negative);
+  in.rolling_friction = o.num("rolling_friction", base.rolling_friction, "a rolling friction coefficient >= 0", non_negative);
+  in.rolling_damping = o.num("rolling_damping", base.rolling_damping, "a rolling damping ratio >= 0", non_negative);
+  in.restitution = o.num("restitution", base.restitution, "a coefficient of restitution in (0, 1]",
+                         [](double e) { return e > 0 && e <= 1; });
+  in.normal_stiffness_N_m = o.num("normal_stiffness_N_m", base.normal_stiffness_N_m, "a stiffness > 0 (N/m)", positive);
+  in.tangential_stiffness_N_m =
+      o.num("tangential_stiffness_N_m", base.tangential_stiffness_N_m, "a stiffness > 0 (N/m)", positive);
+  if (hooke && !(in.normal_stiffness_N_m > 0))
+    o.fail("normal_stiffness_N_m", "a stiffness > 0 (N/m): the hooke normal law needs it");
+  return in;
+}
+
+dem::WallMotion read_motion(Obj& w) {
+  dem::WallMotion m;
+  if (!w.has("motion")) return m;
+  Obj o = w.child("motion", true);
+  const std::string type = o.choice("type", "fixed", {"fixed", "rotate", "translate", "external"});
+  m.start_s = o.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+  if (type == "rotate") {
+    m.kind = dem::WallMotion::Kind::rotate;
+    m.axis_point_m = o.vec3("axis_point_m", {}, true);
+    m.axis = o.direction("axis", {}, true);
+    const bool rad = o.has("omega_rad_s"), rpm = o.has("rpm");
+    if (rad == rpm) o.fail("omega_rad_s", "exactly one of omega_rad_s or rpm");
+    m.omega_rad_s = rad ? o.num("omega_rad_s", "an angular speed (rad/s)", any)
+                        : o.num("rpm", "a speed (rev/min)", any) * 2 * std::numbers::pi / 60;
+  } else if (type == "translate") {
+    m.kind = dem::WallMotion::Kind::translate;
+    m.velocity_m_s = o.vec3("velocity_m_s", {}, true);
+  } else if (type == "external") {
+    m.kind = dem::WallMotion::Kind::external;
+  }
+  o.finish();
+  return m;
+}
+
+void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_dir) {
+  std::set<std::string> names;
+  for (Obj& w : root.list("walls")) {
+    const std::string type = w.choice("type", "", {"plane", "cylinder", "mesh", "box"});
+    const std::string name = w.str("name", "", true);
+    if (!names.insert(name).second) w.fail("name", "a wall name not used before");
+    const int mat = read_material_ref(w, model.materials);
+    if (type == "box") {
+      // a closed box: six planes facing inward
+      const Vec3 lo = w.vec3("lo_m", {}, true), hi = w.vec3("hi_m", {}, true);
+      for (int d = 0; d < 3; ++d)
+        if (!(hi[d] > lo[d])) w.fail("hi_m", "every component larger than lo_m's");
+      const char* axes = "xyz";
+      for (int d = 0; d < 3; ++d) {
+        Vec3 n;
+        n[d] = 1;
+        model.walls.push_back(dem::Wall::plane(name + "." + axes[d] + "-", lo, n, mat));
+        model.walls.push_back(dem::Wall::plane(name + "." + axes[d] + "+", hi, -1.0 * n, mat));
+      }
+      w.finish();
+      continue;
+    }
+    dem::Wall wall;
+    if (type == "plane") {
+      wall = dem::Wall::plane(name, w.vec3("point_m", {}, true), w.direction("normal", {}, true), mat);
+    } else if (type == "cylinder") {
+      const Vec3 p = w.vec3("axis_point_m", {}, true);
+      const Vec3 a = w.direction("axis", {0, 0, 1});
+      const double r = w.num("radius_m", "a radius > 0 (m)", positive);
+      wall = dem::Wall::cylinder(name, p, a, r, w.boolean("inside", true), mat);
+      if (w.has("extent_m")) {
+        const std::vector<double> e = w.numbers("extent_m", "an axial distance from axis_point_m (m)", any);
+        if (e.size() != 2 || !(e[1] > e[0])) w.fail("extent_m", "[lo, hi] with hi > lo (m, along the axis from axis_point_m)");
+        wall.extent_lo = e[0];
+        wall.extent_hi = e[1];
+      }
+    } else {
+      const std::string file = w.str("file", "", true);
+      const double scale = w.num("unit_scale", "a factor > 0 from file units to metres (e.g. 0.001 for mm); mesh files carry no units", positive);
+      std::filesystem::path p(file);
+      if (p.is_relative()) p = base_dir / p;
+      auto mesh = std::make_shared<dem::TriMesh>();
+      try {
+        *mesh = dem::load_mesh(p.string(), scale);
+      } catch (const std::exception& e) {
+        w.fail("file", "a readable mesh file (STL, OBJ, PLY, ...): " + std::string(e.what()));
+      }
+      if (!mesh->issues().empty()) {
+        const auto& is = mesh->issues().front();
+        w.fail("file", "a clean mesh, but " + p.string() + " has " + std::to_string(mesh->issues().size()) +
+                           " problem(s), first: " + is.what + " (triangle " + std::to_string(is.triangle) +
+                           "); repair it in a mesh tool");
+      }
+      wall = dem::Wall::from_mesh(name, mesh, mat);
+      wall.moment_point = {};
+    }
+    wall.moment_point = w.vec3("moment_point_m", wall.moment_point);
+    wall.motion = read_motion(w);
+    w.finish();
+    model.walls.push_back(std::move(wall));
+  }
+}
+
+// Rayleigh and Hertz times for the smallest particle of each material in use.
+StepBound step_bound(const dem::Model& m, double min_radius, double impact_speed, const std::vector<int>& used) {
+  StepBound b;
+  b.impact_speed_m_s = impact_speed;
+  b.rayleigh_time_s = b.contact_time_s = 1e300;
+  const bool hooke = m.contact.normal == "hooke";
+  for (int a : used) {
+    const dem::Material& mat = m.materials.material(a);
+    const double G = mat.shear_modulus_Pa();
+    const double tR = std::numbers::pi * min_radius * std::sqrt(mat.density_kg_m3 / G) / (0.1631 * mat.poisson_ratio + 0.8766);
+    b.rayleigh_time_s = std::min(b.rayleigh_time_s, tR);
+    const double mass = mat.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * min_radius * min_radius * min_radius;
+    for (int c = 0; c < m.materials.size(); ++c) {
+      const dem::PairCoeffs& pc = m.materials.pair(a, c);
+      // a sphere on a rigid wall is the stiffest and lightest case: m* = m, R* = R
+      double t = 0;
+      if (hooke)
+        t = std::numbers::pi * std::sqrt(mass / pc.kn);
+      else
+        t = 2.87 * std::pow(mass * mass / (min_radius * pc.E_star * pc.E_star * impact_speed), 0.2);
+      b.contact_time_s = std::min(b.contact_time_s, t);
+    }
+  }
+  b.bound_s = std::min(0.5 * b.rayleigh_time_s, b.contact_time_s / 10);
+  return b;
+}
+
+// Applies "a.b[2].c=value" to the document.
+void apply_override(YAML::Node root, const std::string& kv, Source& src) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError("--set " + kv + ": expected key.path=value, e.g. --set time.end_s=0.5");
+  const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+  // split into names and indices
+  std::vector<std::variant<std::string, std::size_t>> parts;
+  std::string cur;
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    const char c = key[i];
+    if (c == '.' || c == '[') {
+      if (!cur.empty()) parts.emplace_back(cur);
+      cur.clear();
+      if (c == '[') {
+        const auto close = key.find(']', i);
+        const std::string idx = close == std::string::npos ? "" : key.substr(i + 1, close - i - 1);
+        if (idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos || idx.size() > 6)
+          throw ScenarioError("--set " + key + ": bad list index; expected e.g. materials[0].poisson_ratio");
+        parts.emplace_back(static_cast<std::size_t>(std::stoul(idx)));
+        i = close;
+      }
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) parts.emplace_back(cur);
+  if (parts.empty()) throw ScenarioError("--set " + kv + ": empty key");
+  std::vector<YAML::Node> chain{root};
+  std::string where;
+  for (std::size_t p = 0; p + 1 < parts.size(); ++p) {
+    YAML::Node n = chain.back();
+    if (auto* name = std::get_if<std::string>(&parts[p])) {
+      where += (where.empty() ? "" : ".") + *name;
+      if (!n.IsMap() || !n[*name].IsDefined()) throw ScenarioError("--set " + key + ": the scenario has no '" + where + "'");
+      chain.push_back(n[*name]);
+    } else {
+      const std::size_t idx = std::get<std::size_t>(parts[p]);
+      where += "[" + std::to_string(idx) + "]";
+      if (!n.IsSequence() || idx >= n.size()) throw ScenarioError("--set " + key + ": the scenario has no '" + where + "'");
+      chain.push_back(n[idx]);
+    }
+  }
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError("--set " + key + ": cannot parse value '" + value + "': " + e.msg);
+  }
+  YAML::Node last = chain.back();
+  if (auto* name = std::get_if<std::string>(&parts.back())) {
+    if (!last.IsMap()) throw ScenarioError("--set " + key + ": '" + where + "' is not a mapping");
+    last[*name] = parsed;
+  } else {
+    const std::size_t idx = std::get<std::size_t>(parts.back());
+    if (!last.IsSequence() || idx >= last.size()) throw ScenarioError("--set " + key + ": no list element " + std::to_string(idx));
+    last[idx] = parsed;
+  }
+  src.overridden.insert(key);
+}
+
+// yaml-cpp recurses per nesting level; refuse absurd depth before parsing.
+void check_nesting(const std::string& text, const std::string& file) {
+  int depth = 0, line = 1;
+  for (char c : text) {
+    if (c == '\n') ++line;
+    if (c == '[' || c == '{') ++depth;
+    if (c == ']' || c == '}') depth = std::max(0, depth - 1);
+    if (depth > 64) throw ScenarioError(file + ":" + std::to_string(line) + ": nesting deeper than 64 levels; expected a scenario file");
+  }
+  std::size_t indent_max = 0, pos = 0;
+  while (pos < text.size()) {
+    const std::size_t start = pos;
+    while (pos < text.size() && (text[pos] == ' ' || text[pos] == '-')) ++pos;
+    indent_max = std::max(indent_max, pos - start);
+    pos = text.find('\n', pos);
+    if (pos == std::string::npos) break;
+    ++pos;
+  }
+  if (indent_max > 256) throw ScenarioError(file + ": indentation deeper than 256 columns; expected a scenario file");
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+  Source src{path, {}};
+  check_nesting(text, path);
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  if (!doc.IsMap()) throw ScenarioError(path + ":1: expected a mapping of keys (augur: 1, time:, materials:, ...)");
+  for (const auto& kv : overrides) apply_override(doc, kv, src);
+
+  Scenario sc;
+  sc.path = path;
+  try {
+    YAML::Emitter em;
+    em << doc;
+    sc.text = em.c_str();
+  } catch (const YAML::Exception&) {
+    sc.text = text;
+  }
+  Obj root(src, doc, "");
+  const std::int64_t version = root.integer("augur", -1, 1, 1);
+  if (version != 1) root.fail("augur", "the scenario format version: augur: 1 (required)");
+  sc.name = root.str("name", std::filesystem::path(path).stem().string());
+  sc.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  dem::Model& m = sc.model;
+
+  // contact law
+  {
+    Obj c = root.child("contact", false);
+    m.contact.normal = c.choice("normal", "hertz", dem::normal_law_names());
+    m.contact.damping = c.choice("damping", "restitution", dem::damping_law_names());
+    m.contact.tangential = c.choice("tangential", "mindlin", dem::tangential_law_names());
+    m.contact.rolling = c.choice("rolling", "none", dem::rolling_law_names());
+    c.finish();
+  }
+  const bool hooke = m.contact.normal == "hooke";
+
+  // materials and interactions
+  {
+    std::vector<Obj> mats = root.list("materials", true);
+    if (mats.empty()) root.fail("materials", "at least one material");
+    for (Obj& o : mats) {
+      dem::Material mat;
+      mat.name = o.str("name", "", true);
+      if (m.materials.find(mat.name) >= 0) o.fail("name", "a material name not used before");
+      mat.youngs_modulus_Pa = o.num("youngs_modulus_Pa", "a Young's modulus > 0 (Pa)", positive);
+      mat.poisson_ratio = o.num("poisson_ratio", "a Poisson ratio in (-1, 0.5)", [](double v) { return v > -1 && v < 0.5; });
+      mat.density_kg_m3 = o.num("density_kg_m3", "a density > 0 (kg/m^3)", positive);
+      o.finish();
+      m.materials.add(mat);
+    }
+    Obj inter = root.child("interactions", false);
+    dem::Interaction dflt;
+    {
+      Obj d = inter.child("default", false);
+      dflt = read_interaction(d, dem::Interaction{}, hooke);
+      d.finish();
+    }
+    m.materials.set_all_interactions(dflt);
+    for (Obj& p : inter.list("pairs")) {
+      const YAML::Node names = p.node("materials");
+      if (!names.IsSequence() || names.size() != 2) p.fail("materials", "two material names [a, b]");
+      int id[2];
+      for (int k = 0; k < 2; ++k) {
+        id[k] = names[k].IsScalar() ? m.materials.find(names[k].Scalar()) : -1;
+        if (id[k] < 0) p.fail("materials", "two names defined under materials");
+      }
+      m.materials.set_interaction(id[0], id[1], read_interaction(p, dflt, hooke));
+      p.finish();
+    }
+    inter.finish();
+  }
+
+  // domain, gravity, walls
+  {
+    Obj d = root.child("domain", true);
+    m.domain.lo = d.vec3("lo_m", {}, true);
+    m.domain.hi = d.vec3("hi_m", {}, true);
+    for (int k = 0; k < 3; ++k)
+      if (!(m.domain.hi[k] > m.domain.lo[k])) d.fail("hi_m", "every component larger than lo_m's");
+    if (d.has("periodic")) {
+      const YAML::Node p = d.node("periodic");
+      if (!p.IsSequence() || p.size() != 3) d.fail("periodic", "three booleans [x, y, z]");
+      for (int k = 0; k < 3; ++k) {
+        bool b = false;
+        if (!p[k].IsScalar() || !YAML::convert<bool>::decode(p[k], b)) d.fail("periodic", "three booleans [x, y, z]");
+        m.domain.periodic[static_cast<std::size_t>(k)] = b;
+      }
+    }
+    d.finish();
+  }
+  m.gravity_m_s2 = root.vec3("gravity_m_s2", {0, 0, -9.81});
+  read_walls(root, m, std::filesystem::path(path).parent_path());
+
+  // particles: fills, inlets, outlets
+  double rmax = 0, rmin = 1e300, vmax = 0;
+  std::set<int> used;
+  auto note_size = [&](const dem::SizeDistribution& s, int mat, const Vec3& v, double jitter) {
+    rmax = std::max(rmax, 0.5 * s.max_diameter());
+    rmin = std::min(rmin, 0.5 * s.min_diameter());
+    used.insert(mat);
+    vmax = std::max(vmax, augur::norm(v) + std::sqrt(3.0) * jitter);
+  };
+  std::set<std::string> names;
+  for (Obj& o : root.list("fill")) {
+    dem::Fill f;
+    f.name = o.str("name", "fill" + std::to_string(sc.fills.size()));
+    if (!names.insert(f.name).second) o.fail("name", "a name not used before");
+    f.region = read_region(o, "region");
+    const bool count = o.has("count"), mass = o.has("mass_kg");
+    if (count == mass) o.fail("count", "exactly one of count (particles) or mass_kg");
+    if (count) f.count = o.integer("count", 0, 1, 100'000'000);
+    if (mass) f.mass_kg = o.num("mass_kg", "a mass > 0 (kg)", positive);
+    f.material = read_material_ref(o, m.materials);
+    f.size = read_size(o);
+    f.pattern = o.choice("pattern", "random", {"random", "lattice"}) == "lattice" ? dem::Fill::Pattern::lattice
+                                                                                  : dem::Fill::Pattern::random;
+    f.lattice_jitter_m = o.num("lattice_jitter_m", 0.0, "a distance >= 0 (m)", non_negative);
+    f.velocity_m_s = o.vec3("velocity_m_s", {});
+    f.velocity_jitter_m_s = o.num("velocity_jitter_m_s", 0.0, "a speed >= 0 (m/s)", non_negative);
+    note_size(f.size, f.material, f.velocity_m_s, f.velocity_jitter_m_s);
+    sc.fill_lines.push_back(o.line());
+    o.finish();
+    sc.fills.push_back(std::move(f));
+  }
+  for (Obj& o : root.list("inlets")) {
+    dem::Inlet in;
+    in.name = o.str("name", "inlet" + std::to_string(m.inlets.size()));
+    if (!names.insert(in.name).second) o.fail("name", "a name not used before");
+    in.region = read_region(o, "region");
+    in.mass_rate_kg_s = o.num("mass_rate_kg_s", "a mass rate > 0 (kg/s)", positive);
+    in.start_s = o.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+    in.stop_s = o.num("stop_s", 1e300, "a time > start_s (s)", [&](double t) { return t > in.start_s; });
+    in.total_mass_kg = o.num("total_mass_kg", 1e300, "a mass > 0 (kg)", positive);
+    in.interval_s = o.num("interval_s", 0.0, "a time >= 0 (s; 0: automatic)", non_negative);
+    in.material = read_material_ref(o, m.materials);
+    in.size = read_size(o);
+    in.velocity_m_s = o.vec3("velocity_m_s", {});
+    in.velocity_jitter_m_s = o.num("velocity_jitter_m_s", 0.0, "a speed >= 0 (m/s)", non_negative);
+    note_size(in.size, in.material, in.velocity_m_s, in.velocity_jitter_m_s);
+    o.finish();
+    m.inlets.push_back(std::move(in));
+  }
+  for (Obj& o : root.list("outlets")) {
+    dem::Outlet out;
+    out.name = o.str("name", "outlet" + std::to_string(m.outlets.size()));
+    if (!names.insert(out.name).second) o.fail("name", "a name not used before");
+    out.region = read_region(o, "region");
+    o.finish();
+    m.outlets.push_back(std::move(out));
+  }
+  if (used.empty()) root.fail("fill", "at least one fill or inlet that creates particles");
+  m.max_radius_m = rmax;
+
+  // neighbour search
+  {
+    Obj nb = root.child("neighbour", false);
+    m.skin_m = nb.num("skin_m", 0.4 * rmax, "a Verlet skin > 0 (m)", positive);
+    nb.finish();
+  }
+
+  // time
+  {
+    Obj t = root.child("time", true);
+    sc.end_s = t.num("end_s", "a simulated duration > 0 (s)", positive);
+    double fall = 0;
+    for (int k = 0; k < 3; ++k) fall += std::fabs(m.gravity_m_s2[k]) * (m.domain.hi[k] - m.domain.lo[k]);
+    const double v_default = std::max({vmax, std::sqrt(2 * fall), 0.1});
+    const double v_impact = t.num("impact_speed_m_s", v_default, "a speed > 0 (m/s) for the Hertz contact time", positive);
+    sc.step_bound = step_bound(m, rmin, v_impact, std::vector<int>(used.begin(), used.end()));
+    const StepBound& b = sc.step_bound;
+    const bool by_fraction = t.has("rayleigh_fraction"), by_value = t.has("step_s");
+    if (by_fraction == by_value) t.fail("step_s", "exactly one of step_s (s) or rayleigh_fraction (of the Rayleigh time)");
+    auto sci = [](double x) {
+      std::ostringstream s;
+      s.precision(3);
+      s << x;
+      return s.str();
+    };
+    const std::string why = "; the bound is min(0.5 t_R, t_H/10) = " + sci(b.bound_s) + " s from the Rayleigh time t_R = " +
+                            sci(b.rayleigh_time_s) + " s and the Hertz contact time t_H = " + sci(b.contact_time_s) +
+                            " s at " + sci(b.impact_speed_m_s) + " m/s; a larger step makes contacts unstable or inaccurate";
+    if (by_fraction) {
+      const double f = t.num("rayleigh_fraction", "a fraction in (0, 0.5] of the Rayleigh time" + why,
+                             [](double x) { return x > 0 && x <= 0.5; });
+      m.dt_s = f * b.rayleigh_time_s;
+      if (m.dt_s > b.bound_s) t.fail("rayleigh_fraction", "a fraction giving a step <= " + sci(b.bound_s) + " s" + why);
+    } else {
+      m.dt_s = t.num("step_s", "a time step in (0, " + sci(b.bound_s) + "] s" + why,
+                     [&](double x) { return x > 0 && x <= b.bound_s; });
+    }
+    if (sc.end_s / m.dt_s > 1e12) t.fail("end_s", "fewer than 1e12 steps");
+    t.finish();
+  }
+
+  // output
+  {
+    Obj o = root.child("output", false);
+    sc.snapshot_interval_s = o.num("snapshot_interval_s", sc.end_s / 50, "an interval >= 0 (s; 0: first and last only)", non_negative);
+    sc.series_interval_s = o.num("series_interval_s", sc.end_s / 1000, "an interval > 0 (s)", positive);
+    o.finish();
+  }
+  root.finish();
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ScenarioError(path + ": no such scenario file; expected a YAML file (see scenarios/ for examples)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot be opened for reading; check its permissions");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_scenario(ss.str(), path, overrides);
+}
+
+std::string fill_location(const Scenario& s, std::size_t k) {
+  const int line = k < s.fill_lines.size() ? s.fill_lines[k] : 0;
+  return s.path + ":" + std::to_string(line) + ": fill[" + std::to_string(k) + "]";
+}
+
+}  // namespace augur::app

@@ -1,0 +1,54 @@
+// Scenario files: YAML in, a validated dem::Model plus run settings out.
+//
+// The format is documented in docs/scenario_format.md.  Every value is
+// checked where it is read; the first problem raises ScenarioError whose
+// message names the file, line, key, the value and what was expected:
+//   settle.yaml:14: materials[0].poisson_ratio: 0.7; expected a number in (-1, 0.5)
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dem/model.hpp"
+
+namespace augur::app {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Why the time step is what it is (reported to the user).
+struct StepBound {
+  double rayleigh_time_s = 0;   // t_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), smallest particle
+  double contact_time_s = 0;    // Hertz t_H = 2.87 (m*^2 / (R* E*^2 v))^(1/5) at the impact speed (Hooke: pi sqrt(m*/k))
+  double impact_speed_m_s = 0;  // v used for t_H
+  double bound_s = 0;           // largest accepted step: min(0.5 t_R, t_H / 10)
+};
+
+struct Scenario {
+  std::string path;        // file as given (messages)
+  std::string text;        // the YAML text after --set overrides (stored in the output)
+  std::string name;
+  std::uint64_t seed = 1;
+  dem::Model model;
+  std::vector<dem::Fill> fills;
+  std::vector<int> fill_lines;        // source line of each fill (1-based), for insertion errors
+  double end_s = 0;                   // simulated duration
+  double snapshot_interval_s = 0;     // particle snapshots (0: first and last only)
+  double series_interval_s = 0;       // time-series rows
+  StepBound step_bound;
+};
+
+// Reads and validates a scenario.  `overrides` are "key.path=value" strings
+// (e.g. "time.end_s=0.5", "materials[0].friction=0.3") applied before validation.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// Same from text (`path` only names the source in messages; mesh files resolve relative to its folder).
+Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Location of fill k for messages ("file:line: fill[k]").
+std::string fill_location(const Scenario& s, std::size_t k);
+
+}  // namespace augur::app

@@ -1,0 +1,580 @@
+// `augur bench settle`: the settle case in Augur and in LAMMPS, side by side.
+//
+//   1. Augur, 1 thread: fill, time the dilute phase and the dense phase
+//   2. LAMMPS (`lmp`, pair granular) from the very same initial positions and
+//      velocities, the same split into two `run` commands; "Loop time" per phase
+//   3. the solid fraction of both final beds, by bench::solid_fraction
+//   4. Augur with 2 threads: the same case, speed-up per phase
+//   5. scaling: the settled bed tiled over wider boxes (N ~ 1e3 .. 1e6), each in
+//      a fresh child process: time per particle-step and peak memory per particle
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/bench.hpp"
+#include "bench/settle_case.hpp"
+#include "dem/simulation.hpp"
+
+namespace augur::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Options {
+  std::int64_t steps = -1, dilute_steps = -1;  // -1: the case's
+  std::int64_t count = 4096;
+  int threads = 2;                   // second Augur run (speed-up); 1 skips it
+  std::vector<std::int64_t> n_list{1000, 10000, 100000, 1000000};
+  std::int64_t scaling_steps = 1000;
+  bool skip_lammps = false;
+  std::string lmp = "lmp";
+  std::string out;
+  std::string keep_dir;               // keep the LAMMPS files here
+  std::uint64_t seed = 0;
+};
+
+const char* kHelp =
+    "usage: augur bench settle [options]\n"
+    "\n"
+    "The settle case (4096 spheres d = 2 mm, rho = 250 kg/m3, E = 5 MPa, nu = 0.3, e = 0.5, mu = 0.5,\n"
+    "released from a jittered lattice into a closed 40 x 40 x 40 mm box, dt = 7.5 us, 33 334 steps,\n"
+    "skin 0.4 mm) in Augur and in LAMMPS (pair granular); particle-steps per second in the dilute and\n"
+    "the dense phase, final solid fractions, ratios; then cost and memory per particle against N and\n"
+    "the 2-thread speed-up.\n"
+    "\n"
+    "options:\n"
+    "  --steps N           total steps (33334)\n"
+    "  --dilute-steps N    steps of the dilute phase (8334); the rest is the dense phase\n"
+    "  --count N           particles of the comparison case (4096)\n"
+    "  --threads N         thread count of the speed-up run (2; 1 skips it)\n"
+    "  --n-list A,B,..     particle counts of the scaling table (1000,10000,100000,1000000; 'none' skips)\n"
+    "  --scaling-steps N   steps timed per scaling run (1000)\n"
+    "  --seed S            random seed of the fill\n"
+    "  --skip-lammps       Augur only\n"
+    "  --lmp PATH          the LAMMPS binary (lmp)\n"
+    "  --keep DIR          write the LAMMPS input, data, log and dump into DIR and keep them\n"
+    "  --out FILE.md       also write the tables as Markdown\n"
+    "  --help              this text\n";
+
+bool parse_int(const std::string& s, std::int64_t& v) {
+  try {
+    std::size_t k = 0;
+    v = std::stoll(s, &k);
+    return k == s.size();
+  } catch (...) {
+    return false;
+  }
+}
+
+// returns 0 ok, 2 bad, -1 help
+int parse(const std::vector<std::string>& args, Options& o) {
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    auto value = [&](std::string& out) {
+      if (k + 1 >= args.size()) {
+        std::fprintf(stderr, "augur bench settle: %s needs a value\n", a.c_str());
+        return false;
+      }
+      out = args[++k];
+      return true;
+    };
+    auto integer = [&](std::int64_t& out, std::int64_t lo) {
+      std::string s;
+      if (!value(s)) return false;
+      if (!parse_int(s, out) || out < lo) {
+        std::fprintf(stderr, "augur bench settle: %s wants an integer >= %lld, not '%s'\n", a.c_str(),
+                     static_cast<long long>(lo), s.c_str());
+        return false;
+      }
+      return true;
+    };
+    std::string s;
+    std::int64_t v = 0;
+    if (a == "--help" || a == "-h") return -1;
+    if (a == "--steps") { if (!integer(o.steps, 1)) return 2; }
+    else if (a == "--dilute-steps") { if (!integer(o.dilute_steps, 0)) return 2; }
+    else if (a == "--count") { if (!integer(o.count, 1)) return 2; }
+    else if (a == "--threads") { if (!integer(v, 1)) return 2; o.threads = static_cast<int>(v); }
+    else if (a == "--scaling-steps") { if (!integer(o.scaling_steps, 1)) return 2; }
+    else if (a == "--seed") { if (!integer(v, 0)) return 2; o.seed = static_cast<std::uint64_t>(v); }
+    else if (a == "--skip-lammps") o.skip_lammps = true;
+    else if (a == "--lmp") { if (!value(o.lmp)) return 2; }
+    else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
+    else if (a == "--out") { if (!value(o.out)) return 2; }
+    else if (a == "--n-list") {
+      if (!value(s)) return 2;
+      o.n_list.clear();
+      if (s == "none") continue;
+      std::stringstream ss(s);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        if (!parse_int(item, v) || v < 1) {
+          std::fprintf(stderr, "augur bench settle: --n-list wants positive integers separated by commas, not '%s'\n",
+                       s.c_str());
+          return 2;
+        }
+        o.n_list.push_back(v);
+      }
+    } else {
+      std::fprintf(stderr, "augur bench settle: unknown option '%s' (--help lists them)\n", a.c_str());
+      return 2;
+    }
+  }
+  return 0;
+}
+
+// ---- memory ----
+
+long status_kib(const char* key) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  const std::size_t n = std::strlen(key);
+  while (std::getline(f, line))
+    if (line.compare(0, n, key) == 0) return std::atol(line.c_str() + n + 1);
+  return -1;
+}
+
+template <class T>
+double bytes_of(const std::vector<T>& v) { return static_cast<double>(v.capacity() * sizeof(T)); }
+
+// bytes held by the state's arrays (particles, lists, history)
+double state_bytes(const dem::State& s) {
+  double b = 0;
+  const_cast<dem::Particles&>(s.particles).for_each_field([&](const char*, const auto& f) { b += bytes_of(f); });
+  b += bytes_of(s.pairs.offset) + bytes_of(s.pairs.j) + bytes_of(s.pairs.xi) + bytes_of(s.pairs.m_roll);
+  const dem::WallList& W = s.wall_contacts;
+  b += bytes_of(W.offset) + bytes_of(W.wall) + bytes_of(W.feature) + bytes_of(W.active) + bytes_of(W.xi) +
+       bytes_of(W.m_roll);
+  return b;
+}
+
+// ---- Augur ----
+
+struct PhaseTimes {
+  double dilute_s = 0, dense_s = 0;
+  std::int64_t dilute_steps = 0, dense_steps = 0;
+  std::int64_t n = 0;
+  double solid_fraction = 0;
+  std::int64_t list_builds = 0, contacts = 0;
+  std::uint64_t hash = 0;
+  double dilute_rate() const { return dilute_s > 0 ? static_cast<double>(n * dilute_steps) / dilute_s : 0; }
+  double dense_rate() const { return dense_s > 0 ? static_cast<double>(n * dense_steps) / dense_s : 0; }
+};
+
+struct Initial {
+  std::vector<Vec3> x, v;
+};
+
+PhaseTimes run_augur(const SettleCase& c, int threads, Initial* initial, std::vector<Vec3>* final_x) {
+  dem::Simulation sim(settle_model(c), c.seed);
+  sim.fill(settle_fill(c));
+  if (initial) {
+    initial->x = sim.state().particles.x;
+    initial->v = sim.state().particles.v;
+  }
+  sim.set_threads(threads);
+  sim.refresh_forces();  // set-up (first lists and forces), untimed as in LAMMPS
+  PhaseTimes t;
+  t.n = static_cast<std::int64_t>(sim.state().particles.size());
+  t.dilute_steps = std::min(c.dilute_steps, c.steps);
+  t.dense_steps = c.steps - t.dilute_steps;
+  auto t0 = Clock::now();
+  sim.run(t.dilute_steps);
+  t.dilute_s = seconds_since(t0);
+  t0 = Clock::now();
+  sim.run(t.dense_steps);
+  t.dense_s = seconds_since(t0);
+  t.solid_fraction = solid_fraction(c, sim.state().particles.x);
+  t.list_builds = sim.state().list_builds;
+  t.contacts = sim.report().pair_contacts;
+  t.hash = sim.state_hash();
+  if (final_x) *final_x = sim.state().particles.x;
+  return t;
+}
+
+// ---- LAMMPS ----
+
+struct LammpsResult {
+  bool ok = false;
+  std::string error;
+  PhaseTimes t;
+};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// The LAMMPS input for the case.  The pair style gets the material numbers;
+// the traps of this build (shared/reference/peers.md, checked by two-particle runs):
+//   damping tsuji: input e' = 0.3666516 gives effective e = 0.5 (the EDEM form Augur uses);
+//     e' is found for any e by matching the damping ratio (see tsuji_input below)
+//   fix wall/gran hertz/material takes E*_wall = E/(2(1-nu)): give it E/(1+nu)
+//   fix wall/gran tangential mindlin NULL is wrong: give 8 G* explicitly
+//   tangential damping: Augur c_t = c_n sqrt(S_t/S_n) = c_n sqrt(4 G*/E*); LAMMPS c_t = x_gamma_t c_n
+std::string lammps_input(const SettleCase& c, double tsuji_e) {
+  const double E = c.youngs_modulus_Pa, nu = c.poisson_ratio;
+  const double e_star = E / (2 * (1 - nu * nu));
+  const double g_star = E / (4 * (2 - nu) * (1 + nu));
+  const double x_gamma_t = std::sqrt(4 * g_star / e_star);
+  const double L = c.side_m(), H = c.height_m;
+  std::ostringstream s;
+  s.precision(10);
+  s << "# settle benchmark, generated by augur bench settle\n"
+    << "units si\natom_style sphere\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+    << "read_data data.settle\n"
+    << "neighbor " << c.skin_m << " bin\nneigh_modify delay 0 every 1 check yes\n"
+    << "pair_style granular\n"
+    << "pair_coeff * * hertz/material " << E << " " << tsuji_e << " " << nu << " tangential mindlin NULL "
+    << x_gamma_t << " " << c.friction << " damping tsuji\n";
+  const char* planes[3][2] = {{"wx", "xplane"}, {"wy", "yplane"}, {"wz", "zplane"}};
+  const double hi[3] = {L, L, H};
+  for (int d = 0; d < 3; ++d)
+    s << "fix " << planes[d][0] << " all wall/gran granular hertz/material " << E / (1 + nu) << " " << tsuji_e << " "
+      << nu << " tangential mindlin " << 8 * g_star << " " << x_gamma_t << " " << c.friction << " damping tsuji "
+      << planes[d][1] << " 0.0 " << hi[d] << "\n";
+  s << "fix integ all nve/sphere\n"
+    << "fix grav all gravity 9.81 vector 0 0 -1\n"
+    << "timestep " << c.dt_s << "\n"
+    << "thermo 5000\n"
+    << "run " << std::min(c.dilute_steps, c.steps) << "\n"
+    << "run " << c.steps - std::min(c.dilute_steps, c.steps) << "\n"
+    << "write_dump all custom final.dump id x y z modify sort id\n";
+  return s.str();
+}
+
+void write_data(const std::string& path, const SettleCase& c, const Initial& ini) {
+  std::ofstream f(path);
+  f.precision(17);
+  f << "settle benchmark initial state (augur bench settle)\n\n"
+    << ini.x.size() << " atoms\n1 atom types\n\n"
+    << "0 " << c.side_m() << " xlo xhi\n0 " << c.side_m() << " ylo yhi\n0 " << c.height_m << " zlo zhi\n\n"
+    << "Atoms # sphere\n\n";
+  for (std::size_t i = 0; i < ini.x.size(); ++i)
+    f << i + 1 << " 1 " << c.diameter_m << " " << c.density_kg_m3 << " " << ini.x[i].x << " " << ini.x[i].y << " "
+      << ini.x[i].z << "\n";
+  f << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < ini.v.size(); ++i)
+    f << i + 1 << " " << ini.v[i].x << " " << ini.v[i].y << " " << ini.v[i].z << " 0 0 0\n";
+}
+
+bool lmp_available(const std::string& lmp) {
+  if (lmp.find('/') != std::string::npos) return access(lmp.c_str(), X_OK) == 0;
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path ? path : "");
+  std::string dir;
+  while (std::getline(ss, dir, ':'))
+    if (!dir.empty() && access((dir + "/" + lmp).c_str(), X_OK) == 0) return true;
+  return false;
+}
+
+LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& o) {
+  LammpsResult r;
+  namespace fs = std::filesystem;
+  fs::path dir;
+  bool temp = false;
+  if (!o.keep_dir.empty()) {
+    dir = o.keep_dir;
+    fs::create_directories(dir);
+  } else {
+    std::string tmpl = (fs::temp_directory_path() / "augur-settle-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) {
+      r.error = "cannot create a temporary directory";
+      return r;
+    }
+    dir = tmpl;
+    temp = true;
+  }
+  constexpr double kTsujiInput = 0.3666516;  // effective e = 0.5 in this build (peers.md, checked)
+  if (std::fabs(c.restitution - 0.5) > 1e-12) {
+    r.error = "the LAMMPS tsuji input is calibrated for e = 0.5 only";
+    return r;
+  }
+  write_data((dir / "data.settle").string(), c, ini);
+  std::ofstream((dir / "in.settle").string()) << lammps_input(c, kTsujiInput);
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 " + o.lmp +
+                          " -in in.settle -log log.lammps -screen none > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  // per-phase loop times
+  std::ifstream log((dir / "log.lammps").string());
+  std::string line;
+  std::vector<double> loop;
+  std::vector<std::int64_t> steps;
+  std::string last_error;
+  while (std::getline(log, line)) {
+    double t = 0;
+    int procs = 0;
+    long long nsteps = 0, natoms = 0;
+    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %lld steps with %lld atoms", &t, &procs, &nsteps,
+                    &natoms) == 4) {
+      loop.push_back(t);
+      steps.push_back(nsteps);
+      r.t.n = natoms;
+    }
+    if (line.rfind("ERROR", 0) == 0) last_error = line;
+  }
+  if (rc != 0 || loop.size() != 2) {
+    r.error = "lmp failed (exit " + std::to_string(rc) + ")" + (last_error.empty() ? "" : ": " + last_error) +
+              "; see " + (dir / "log.lammps").string();
+    return r;
+  }
+  r.t.dilute_s = loop[0];
+  r.t.dense_s = loop[1];
+  r.t.dilute_steps = steps[0];
+  r.t.dense_steps = steps[1];
+  // final positions
+  std::ifstream dump((dir / "final.dump").string());
+  std::vector<Vec3> x;
+  bool atoms = false;
+  while (std::getline(dump, line)) {
+    if (line.rfind("ITEM: ATOMS", 0) == 0) { atoms = true; continue; }
+    if (!atoms) continue;
+    long long id = 0;
+    Vec3 p;
+    if (std::sscanf(line.c_str(), "%lld %lf %lf %lf", &id, &p.x, &p.y, &p.z) == 4) x.push_back(p);
+  }
+  if (static_cast<std::int64_t>(x.size()) != r.t.n) {
+    r.error = "could not read the final positions from " + (dir / "final.dump").string();
+    return r;
+  }
+  r.t.solid_fraction = solid_fraction(c, x);
+  r.ok = true;
+  if (temp) fs::remove_all(dir);
+  return r;
+}
+
+// ---- scaling: the settled bed tiled over a wider box, in a child process ----
+
+struct ScalingRow {
+  std::int64_t n_target = 0, n = 0, steps = 0;
+  double ns_per_particle_step = 0;
+  double peak_bytes_per_particle = 0;   // VmHWM growth of the child / n
+  double state_bytes_per_particle = 0;  // arrays of the state / n
+  std::int64_t contacts = 0;
+  bool ok = false;
+};
+
+// Tiles the settled bed `bed` (box side c.side_m()) over a square box of side
+// L: the positions repeat with period c.side_m(); particles whose centre is
+// closer than a radius to the new side walls are dropped.
+std::vector<Vec3> tile_bed(const SettleCase& c, const std::vector<Vec3>& bed, double L) {
+  const double p = c.side_m(), r = 0.5 * c.diameter_m;
+  const int k = static_cast<int>(std::ceil(L / p));
+  std::vector<Vec3> out;
+  for (int ty = 0; ty < k; ++ty)
+    for (int tx = 0; tx < k; ++tx)
+      for (const Vec3& x : bed) {
+        const Vec3 q{x.x + tx * p, x.y + ty * p, x.z};
+        if (q.x > L - r || q.y > L - r) continue;
+        out.push_back(q);
+      }
+  return out;
+}
+
+ScalingRow scaling_child(const SettleCase& base, const std::vector<Vec3>& bed, std::int64_t n_target,
+                         std::int64_t steps) {
+  // reset the peak resident size to the current one (Linux >= 4.0)
+  { std::ofstream("/proc/self/clear_refs") << "5"; }
+  const long rss0 = status_kib("VmRSS:");
+  SettleCase c = base;
+  c.count = n_target;
+  const double L = base.side_m() * std::sqrt(static_cast<double>(n_target) / static_cast<double>(bed.size()));
+  dem::Model m = settle_model(c);
+  // settle_model sized the box by the lattice; resize it to L
+  m.domain.hi = {L, L, c.height_m};
+  m.walls[1] = dem::Wall::plane("x+", {L, 0, 0}, {-1, 0, 0}, 0);
+  m.walls[3] = dem::Wall::plane("y+", {0, L, 0}, {0, -1, 0}, 0);
+  dem::Simulation sim(std::move(m), c.seed);
+  for (const Vec3& x : tile_bed(base, bed, L)) sim.add_particle(0, 0.5 * c.diameter_m, x);
+  sim.set_threads(1);
+  sim.refresh_forces();
+  sim.run(10);  // warm up
+  const auto t0 = Clock::now();
+  sim.run(steps);
+  const double s = seconds_since(t0);
+  ScalingRow row;
+  row.n_target = n_target;
+  row.n = static_cast<std::int64_t>(sim.state().particles.size());
+  row.steps = steps;
+  row.ns_per_particle_step = 1e9 * s / static_cast<double>(row.n * steps);
+  const long hwm = status_kib("VmHWM:");
+  row.peak_bytes_per_particle = 1024.0 * static_cast<double>(hwm - rss0) / static_cast<double>(row.n);
+  row.state_bytes_per_particle = state_bytes(sim.state()) / static_cast<double>(row.n);
+  row.contacts = sim.report().pair_contacts;
+  row.ok = true;
+  return row;
+}
+
+ScalingRow scaling_run(const SettleCase& base, const std::vector<Vec3>& bed, std::int64_t n_target,
+                       std::int64_t steps) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  int fd[2];
+  if (pipe(fd) != 0) return {};
+  const pid_t pid = fork();
+  if (pid < 0) return {};
+  if (pid == 0) {
+    close(fd[0]);
+    ScalingRow row;
+    try {
+      row = scaling_child(base, bed, n_target, steps);
+    } catch (...) {
+      row.ok = false;
+    }
+    const ssize_t w = write(fd[1], &row, sizeof row);
+    _exit(w == static_cast<ssize_t>(sizeof row) ? 0 : 1);
+  }
+  close(fd[1]);
+  ScalingRow row;
+  std::size_t got = 0;
+  auto* p = reinterpret_cast<char*>(&row);
+  while (got < sizeof row) {
+    const ssize_t k = read(fd[0], p + got, sizeof row - got);
+    if (k <= 0) break;
+    got += static_cast<std::size_t>(k);
+  }
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != sizeof row) return {};
+  return row;
+}
+
+// ---- output ----
+
+std::string mps(double rate) { return fmt("%.2f M", rate * 1e-6); }
+
+}  // namespace
+
+int settle_command(const std::vector<std::string>& args) {
+  Options o;
+  const int pr = parse(args, o);
+  if (pr == -1) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (pr != 0) return 2;
+  SettleCase c;
+  c.count = o.count;
+  if (o.steps > 0) c.steps = o.steps;
+  if (o.dilute_steps >= 0) c.dilute_steps = o.dilute_steps;
+  if (o.steps > 0 && o.dilute_steps < 0) c.dilute_steps = c.steps / 4;
+  c.dilute_steps = std::min(c.dilute_steps, c.steps);
+  if (o.seed) c.seed = o.seed;
+  if (!o.skip_lammps && !lmp_available(o.lmp)) {
+    std::fprintf(stderr, "augur bench settle: LAMMPS ('%s') not found; install it (Debian: apt-get install lammps), "
+                         "give --lmp PATH, or run with --skip-lammps\n", o.lmp.c_str());
+    return 1;
+  }
+
+  std::ostringstream md;
+  auto out = [&](const std::string& s) {
+    std::fputs(s.c_str(), stdout);
+    std::fflush(stdout);
+    md << s;
+  };
+  out("## settle: " + std::to_string(c.count) + " spheres, " + std::to_string(c.steps) + " steps (dilute " +
+      std::to_string(c.dilute_steps) + ", dense " + std::to_string(c.steps - c.dilute_steps) + "), dt " +
+      fmt("%.3g", c.dt_s * 1e6) + " us, box " + fmt("%.1f", c.side_m() * 1e3) + " x " +
+      fmt("%.1f", c.side_m() * 1e3) + " x " + fmt("%.1f", c.height_m * 1e3) + " mm\n\n");
+
+  Initial ini;
+  std::vector<Vec3> bed;
+  PhaseTimes a1;
+  try {
+    a1 = run_augur(c, 1, &ini, &bed);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "augur bench settle: Augur run failed: %s\n", e.what());
+    return 1;
+  }
+  LammpsResult lm;
+  if (!o.skip_lammps) {
+    lm = run_lammps(c, ini, o);
+    if (!lm.ok) {
+      std::fprintf(stderr, "augur bench settle: %s\n", lm.error.c_str());
+      return 1;
+    }
+  }
+  out("| code (1 thread) | dilute p-steps/s | dense p-steps/s | solid fraction |\n|---|---:|---:|---:|\n");
+  out("| Augur | " + mps(a1.dilute_rate()) + " | " + mps(a1.dense_rate()) + " | " + fmt("%.4f", a1.solid_fraction) +
+      " |\n");
+  if (!o.skip_lammps) {
+    out("| LAMMPS granular | " + mps(lm.t.dilute_rate()) + " | " + mps(lm.t.dense_rate()) + " | " +
+        fmt("%.4f", lm.t.solid_fraction) + " |\n");
+    out("| Augur / LAMMPS | " + fmt("%.2f x", a1.dilute_rate() / lm.t.dilute_rate()) + " | " +
+        fmt("%.2f x", a1.dense_rate() / lm.t.dense_rate()) + " | " +
+        fmt("%+.2f %%", 100.0 * (a1.solid_fraction - lm.t.solid_fraction) / lm.t.solid_fraction) + " |\n");
+  }
+  {
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(a1.hash));
+    out("\nAugur: " + std::to_string(a1.list_builds) + " list builds, " + std::to_string(a1.contacts) +
+        " pair contacts at the end, state hash " + hash + "\n");
+  }
+  if (!o.skip_lammps) {
+    const double dphi = std::fabs(a1.solid_fraction - lm.t.solid_fraction) / lm.t.solid_fraction;
+    out("solid fractions " + std::string(dphi <= 0.01 ? "agree" : "DIFFER") + " within 1 %: " +
+        fmt("%.2f %%", 100 * dphi) + "\n");
+  }
+
+  if (o.threads > 1) {
+    PhaseTimes a2;
+    try {
+      a2 = run_augur(c, o.threads, nullptr, nullptr);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "augur bench settle: Augur run failed: %s\n", e.what());
+      return 1;
+    }
+    out("\n| Augur threads | dilute p-steps/s | dense p-steps/s | solid fraction |\n|---|---:|---:|---:|\n");
+    out("| 1 | " + mps(a1.dilute_rate()) + " | " + mps(a1.dense_rate()) + " | " + fmt("%.4f", a1.solid_fraction) + " |\n");
+    out("| " + std::to_string(o.threads) + " | " + mps(a2.dilute_rate()) + " | " + mps(a2.dense_rate()) + " | " +
+        fmt("%.4f", a2.solid_fraction) + " |\n");
+    out("| speed-up | " + fmt("%.2f x", a2.dilute_rate() / a1.dilute_rate()) + " | " +
+        fmt("%.2f x", a2.dense_rate() / a1.dense_rate()) + " | |\n");
+  }
+
+  if (!o.n_list.empty()) {
+    out("\nscaling (1 thread): the settled bed tiled over a " + fmt("%.0f", c.height_m * 1e3) +
+        " mm high box widened with N, " + std::to_string(o.scaling_steps) +
+        " steps timed each, each in a fresh process\n\n"
+        "| N | steps | ns / particle-step | peak memory B / particle | state arrays B / particle |\n"
+        "|---:|---:|---:|---:|---:|\n");
+    for (std::int64_t n : o.n_list) {
+      const ScalingRow r = scaling_run(c, bed, n, o.scaling_steps);
+      if (!r.ok) {
+        out("| " + std::to_string(n) + " | failed | | | |\n");
+        continue;
+      }
+      out("| " + std::to_string(r.n) + " | " + std::to_string(r.steps) + " | " + fmt("%.1f", r.ns_per_particle_step) +
+          " | " + fmt("%.0f", r.peak_bytes_per_particle) + " | " + fmt("%.0f", r.state_bytes_per_particle) + " |\n");
+    }
+  }
+  if (!o.out.empty()) {
+    std::ofstream f(o.out);
+    f << md.str();
+    if (!f) {
+      std::fprintf(stderr, "augur bench settle: cannot write %s\n", o.out.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace augur::bench

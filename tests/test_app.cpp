@@ -1,0 +1,289 @@
+// The scenario loader, the run loop and its files: bad input gives one clear
+// message (file, line, key, value, expectation) and exit code 2; runs are
+// bitwise deterministic for a thread count; a resumed run equals an
+// uninterrupted one bitwise; the mass ledger closes with inlets, outlets and
+// particles that leave the domain.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "app/runner.hpp"
+#include "app/scenario.hpp"
+#include "dem/simulation.hpp"
+
+namespace fs = std::filesystem;
+using augur::app::parse_scenario;
+using augur::app::Scenario;
+using augur::app::ScenarioError;
+
+namespace {
+
+// A small valid scenario; tests replace one line at a time.
+const std::string kBase = R"(augur: 1
+name: base
+seed: 3
+time:
+  end_s: 0.01
+  rayleigh_fraction: 0.2
+contact: {normal: hertz, damping: restitution, tangential: mindlin, rolling: none}
+materials:
+  - name: grains
+    youngs_modulus_Pa: 5.0e6
+    poisson_ratio: 0.3
+    density_kg_m3: 1000
+interactions:
+  default: {friction: 0.5, restitution: 0.5}
+domain:
+  lo_m: [0, 0, 0]
+  hi_m: [0.02, 0.02, 0.04]
+walls:
+  - {name: box, type: box, material: grains, lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}
+fill:
+  - name: bed
+    region: {box: {lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}}
+    count: 300
+    material: grains
+    size: {diameter_m: 0.002}
+    pattern: random
+    velocity_jitter_m_s: 0.1
+output:
+  snapshot_interval_s: 0.005
+  series_interval_s: 0.001
+)";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("test setup: '" + from + "' not in the base scenario");
+  return text.replace(at, from.size(), to);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("augur_test_app_" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string error_of(const std::string& text, const std::string& path = "case.yaml",
+                     const std::vector<std::string>& sets = {}) {
+  try {
+    parse_scenario(text, path, sets);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+struct BadCase {
+  const char* what;
+  std::string from, to;       // edit of the base scenario
+  std::string expect;         // regular expression the message must match
+};
+
+// One row per kind of bad input.  Each message must name the file and line,
+// the key and the value, and say what is expected.
+TEST(ScenarioLoader, BadInputsGiveOneClearMessage) {
+  const std::vector<BadCase> cases = {
+      {"unknown key", "seed: 3", "seed: 3\nsede: 4", R"(^case\.yaml:4: sede: unknown key; expected one of .*seed)"},
+      {"unknown nested key", "    poisson_ratio: 0.3", "    poisson_ratio: 0.3\n    poison: 1",
+       R"(^case\.yaml:12: materials\[0\]\.poison: unknown key; expected one of .*poisson_ratio)"},
+      {"wrong type", "  end_s: 0.01", "  end_s: soon", R"(^case\.yaml:5: time\.end_s: 'soon'; expected a number)"},
+      {"wrong type list", "lo_m: [0, 0, 0]\n  hi_m", "lo_m: 0\n  hi_m", R"(^case\.yaml:16: domain\.lo_m: '0'; expected a list of three numbers)"},
+      {"missing required", "    density_kg_m3: 1000\n", "",
+       R"(^case\.yaml:9: materials\[0\]\.density_kg_m3: \(nothing\); expected a number \(required\))"},
+      {"missing section", "domain:\n  lo_m: [0, 0, 0]\n  hi_m: [0.02, 0.02, 0.04]\n", "",
+       R"(^case\.yaml:1: domain: \(nothing\); expected a mapping \(required\))"},
+      {"missing version", "augur: 1\n", "", R"(augur: \(nothing\); expected the scenario format version)"},
+      {"restitution above 1", "restitution: 0.5}", "restitution: 1.5}",
+       R"(^case\.yaml:14: interactions\.default\.restitution: '1\.5'; expected a coefficient of restitution in \(0, 1\])"},
+      {"restitution zero", "restitution: 0.5}", "restitution: 0}", R"(restitution: '0'; expected a coefficient of restitution in \(0, 1\])"},
+      {"poisson 0.5", "poisson_ratio: 0.3", "poisson_ratio: 0.5",
+       R"(^case\.yaml:11: materials\[0\]\.poisson_ratio: '0\.5'; expected a Poisson ratio in \(-1, 0\.5\))"},
+      {"poisson -1", "poisson_ratio: 0.3", "poisson_ratio: -1", R"(poisson_ratio: '-1'; expected a Poisson ratio in \(-1, 0\.5\))"},
+      {"negative diameter", "diameter_m: 0.002", "diameter_m: -0.002",
+       R"(^case\.yaml:25: fill\[0\]\.size\.diameter_m: '-0\.002'; expected a diameter > 0)"},
+      {"zero diameter", "diameter_m: 0.002", "diameter_m: 0", R"(fill\[0\]\.size\.diameter_m: '0'; expected a diameter > 0)"},
+      {"zero modulus", "youngs_modulus_Pa: 5.0e6", "youngs_modulus_Pa: 0",
+       R"(^case\.yaml:10: materials\[0\]\.youngs_modulus_Pa: '0'; expected a Young's modulus > 0 \(Pa\))"},
+      {"negative density", "density_kg_m3: 1000", "density_kg_m3: -5",
+       R"(^case\.yaml:12: materials\[0\]\.density_kg_m3: '-5'; expected a density > 0)"},
+      {"step over the bound", "  rayleigh_fraction: 0.2", "  step_s: 1.0e-4",
+       R"(^case\.yaml:6: time\.step_s: '1\.0e-4'; expected a time step in \(0, .*\] s; the bound is min\(0\.5 t_R, t_H/10\) = .* Rayleigh time)"},
+      {"fraction over the bound", "  rayleigh_fraction: 0.2", "  rayleigh_fraction: 0.9",
+       R"(time\.rayleigh_fraction: '0\.9'; expected a fraction in \(0, 0\.5\] of the Rayleigh time)"},
+      {"both step forms", "  rayleigh_fraction: 0.2", "  rayleigh_fraction: 0.2\n  step_s: 1.0e-6",
+       R"(time\.step_s: '1\.0e-6'; expected exactly one of step_s)"},
+      {"unknown material", "    material: grains\n    size", "    material: sand\n    size",
+       R"(^case\.yaml:24: fill\[0\]\.material: 'sand'; expected a material defined under materials: grains)"},
+      {"unknown contact law", "normal: hertz", "normal: hertzian", R"(contact\.normal: 'hertzian'; expected one of hertz)"},
+      {"duplicate material", "interactions:", "  - {name: grains, youngs_modulus_Pa: 1.0e6, poisson_ratio: 0.3, density_kg_m3: 1}\ninteractions:",
+       R"(^case\.yaml:13: materials\[1\]\.name: 'grains'; expected a material name not used before)"},
+      {"bad domain", "hi_m: [0.02, 0.02, 0.04]\nwalls", "hi_m: [0.02, -0.02, 0.04]\nwalls",
+       R"(domain\.hi_m: a list; expected every component larger than lo_m's)"},
+      {"count and mass", "    count: 300", "    count: 300\n    mass_kg: 1", R"(fill\[0\]\.count: '300'; expected exactly one of count)"},
+      {"mesh without unit", "walls:\n", "walls:\n  - {name: m, type: mesh, material: grains, file: floor.stl}\n",
+       R"(walls\[0\]\.unit_scale: \(nothing\); expected a number \(required\): a factor > 0 from file units to metres)"},
+      {"missing mesh", "walls:\n", "walls:\n  - {name: m, type: mesh, material: grains, file: nowhere.stl, unit_scale: 0.001}\n",
+       R"(^case\.yaml:19: walls\[0\]\.file: 'nowhere\.stl'; expected a readable mesh file .*does not exist)"},
+      {"yaml syntax", "  end_s: 0.01", "  end_s: [0.01", R"(^case\.yaml:\d+: not valid YAML)"},
+      {"deep nesting", "seed: 3", "seed: " + std::string(200, '['), R"(nesting deeper than 64 levels)"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = error_of(replace(kBase, c.from, c.to));
+    EXPECT_TRUE(std::regex_search(msg, std::regex(c.expect))) << c.what << ":\n  got      " << msg << "\n  expected " << c.expect;
+  }
+}
+
+TEST(ScenarioLoader, BadMeshesAreNamed) {
+  const fs::path dir = scratch("meshes");
+  // garbage bytes: assimp cannot parse it
+  std::ofstream(dir / "garbage.stl") << "this is not a mesh\n\x01\x02";
+  // a degenerate triangle (all three vertices on a line)
+  std::ofstream(dir / "degenerate.stl") << "solid d\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 2 0 0\n"
+                                           "endloop\nendfacet\nendsolid d\n";
+  // two triangles sharing an edge with the same orientation (inconsistent winding)
+  std::ofstream(dir / "flipped.stl") << "solid f\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                                        "endloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 1 1 0\n"
+                                        "endloop\nendfacet\nendsolid f\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"garbage.stl", R"(walls\[0\]\.file: 'garbage\.stl'; expected a readable mesh file .*cannot read|no triangles)"},
+      {"degenerate.stl", R"(walls\[0\]\.file: 'degenerate\.stl'; expected a clean mesh, but .* degenerate)"},
+      {"flipped.stl", R"(walls\[0\]\.file: 'flipped\.stl'; expected a clean mesh, but .*(winding|orient))"},
+  };
+  for (const auto& [file, expect] : cases) {
+    const std::string text = replace(kBase, "walls:\n", "walls:\n  - {name: m, type: mesh, material: grains, file: " + file +
+                                                            ", unit_scale: 0.001}\n");
+    const std::string msg = error_of(text, (dir / "case.yaml").string());
+    EXPECT_TRUE(std::regex_search(msg, std::regex(expect))) << file << ": " << msg;
+    EXPECT_NE(msg.find("case.yaml:19"), std::string::npos) << msg;
+  }
+}
+
+TEST(ScenarioLoader, SetOverridesAndItsErrors) {
+  const Scenario sc = parse_scenario(kBase, "case.yaml", {"time.end_s=0.02", "materials[0].poisson_ratio=0.25"});
+  EXPECT_DOUBLE_EQ(sc.end_s, 0.02);
+  EXPECT_DOUBLE_EQ(sc.model.materials.material(0).poisson_ratio, 0.25);
+  EXPECT_NE(error_of(kBase, "case.yaml", {"time.end_s=-1"}).find("--set time.end_s: time.end_s: '-1'; expected"), std::string::npos);
+  EXPECT_NE(error_of(kBase, "case.yaml", {"tiem.end_s=1"}).find("the scenario has no 'tiem'"), std::string::npos);
+  EXPECT_NE(error_of(kBase, "case.yaml", {"materials[3].poisson_ratio=0.2"}).find("no 'materials[3]'"), std::string::npos);
+  EXPECT_NE(error_of(kBase, "case.yaml", {"noequals"}).find("expected key.path=value"), std::string::npos);
+}
+
+TEST(ScenarioLoader, DerivedTimeStep) {
+  const Scenario sc = parse_scenario(kBase, "case.yaml");
+  // t_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu))
+  const double G = 5e6 / 2.6, tR = M_PI * 0.001 * std::sqrt(1000 / G) / (0.1631 * 0.3 + 0.8766);
+  EXPECT_NEAR(sc.step_bound.rayleigh_time_s, tR, 1e-12 * tR);
+  EXPECT_NEAR(sc.model.dt_s, 0.2 * tR, 1e-12 * tR);
+  EXPECT_LE(sc.model.dt_s, sc.step_bound.bound_s);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string run_to(const std::string& text, const fs::path& dir, int threads, std::int64_t interrupt_after = -1) {
+  const Scenario sc = parse_scenario(text, (dir / "in.yaml").string());
+  augur::app::RunOptions opt;
+  opt.out_dir = dir.string();
+  opt.threads = threads;
+  opt.progress = false;
+  opt.interrupt_after_steps = interrupt_after;
+  const int rc = augur::app::run_scenario(sc, opt);
+  EXPECT_EQ(rc, interrupt_after >= 0 ? augur::app::kExitInterrupted : augur::app::kExitOk);
+  return slurp(dir / "summary.json");
+}
+
+std::string hash_of(const std::string& summary) {
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(summary, m, std::regex(R"re("state_hash": "([0-9a-f]+)")re")));
+  return m.size() > 1 ? m[1].str() : "";
+}
+
+TEST(Run, BitwiseDeterministicPerThreadCount) {
+  const std::string text = replace(kBase, "count: 300", "count: 600");
+  const std::string h1a = hash_of(run_to(text, scratch("det1a"), 1));
+  const std::string h1b = hash_of(run_to(text, scratch("det1b"), 1));
+  const std::string h2a = hash_of(run_to(text, scratch("det2a"), 2));
+  const std::string h2b = hash_of(run_to(text, scratch("det2b"), 2));
+  EXPECT_EQ(h1a, h1b);
+  EXPECT_EQ(h2a, h2b);
+  EXPECT_EQ(slurp(scratch("det1a").parent_path() / "det2a" / "series.csv"),
+            slurp(scratch("det1a").parent_path() / "det2b" / "series.csv"));
+}
+
+TEST(Run, ResumedRunEqualsUninterruptedBitwise) {
+  for (int threads : {1, 2}) {
+    const fs::path a = scratch("whole" + std::to_string(threads)), b = scratch("resumed" + std::to_string(threads));
+    const std::string whole = run_to(kBase, a, threads);
+    run_to(kBase, b, threads, 137);  // stop mid-run, between series rows
+    EXPECT_NE(slurp(b / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+    augur::app::RunOptions opt;
+    opt.threads = 0;  // the saved count
+    opt.progress = false;
+    ASSERT_EQ(augur::app::resume_run(b.string(), opt), augur::app::kExitOk);
+    EXPECT_EQ(hash_of(whole), hash_of(slurp(b / "summary.json"))) << threads << " threads";
+    EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv")) << threads << " threads";
+    EXPECT_EQ(slurp(a / "run.xmf"), slurp(b / "run.xmf"));
+  }
+}
+
+// inserted = present + discharged + lost, with an inlet, an outlet and an open side.
+TEST(Run, MassLedgerCloses) {
+  std::string text = replace(kBase, "walls:\n  - {name: box, type: box, material: grains, lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}\n",
+                             "walls:\n  - {name: floor, type: plane, material: grains, point_m: [0, 0, 0.005], normal: [0.3, 0, 1]}\n"
+                             "inlets:\n  - {name: feed, material: grains, mass_rate_kg_s: 0.005, size: {diameter_m: 0.002},\n"
+                             "     region: {box: {lo_m: [0.002, 0.002, 0.03], hi_m: [0.018, 0.018, 0.038]}}}\n"
+                             "outlets:\n  - {name: sink, region: {box: {lo_m: [0.0, 0.0, 0.0], hi_m: [0.02, 0.004, 0.04]}}}\n");
+  text = replace(text, "  end_s: 0.01", "  end_s: 0.12");
+  const fs::path d = scratch("ledger");
+  const Scenario sc = parse_scenario(text, (d / "in.yaml").string());
+  augur::dem::Simulation sim(sc.model, sc.seed);
+  for (const auto& f : sc.fills) sim.fill(f);
+  sim.run(std::llround(sc.end_s / sc.model.dt_s));
+  const auto& L = sim.state().ledger;
+  EXPECT_GT(L.discharged, 0);
+  EXPECT_GT(L.lost, 0) << "particles slide off the tilted floor and leave the domain";
+  // the inlet places what is due within one particle per step of backlog
+  EXPECT_NEAR(L.inserted_kg, 300 * 1000 * M_PI / 6 * 8e-9 + 0.005 * 0.12, 0.005 * 0.12 * 0.05);
+  EXPECT_NEAR(L.inserted_kg, sim.particle_mass_kg() + L.discharged_kg + L.lost_kg, 1e-12 * L.inserted_kg);
+  EXPECT_EQ(L.inserted, static_cast<std::int64_t>(sim.state().particles.size()) + L.discharged + L.lost);
+}
+
+// The command line: exit codes and --help.
+TEST(Cli, ExitCodesAndHelp) {
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
+  const fs::path d = scratch("cli");
+  std::ofstream(d / "bad.yaml") << replace(kBase, "poisson_ratio: 0.3", "poisson_ratio: 0.7");
+  auto rc = [&](const std::string& args) {
+    const int s = std::system((augur + " " + args + " >" + (d / "out.txt").string() + " 2>&1").c_str());
+    return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  };
+  EXPECT_EQ(rc("--help"), 0);
+  EXPECT_EQ(rc("run --help"), 0);
+  EXPECT_EQ(rc("check --help"), 0);
+  EXPECT_EQ(rc("bench --help"), 0);
+  EXPECT_EQ(rc("bench settle --help"), 0);
+  EXPECT_EQ(rc("run " + (d / "bad.yaml").string()), 2);
+  EXPECT_NE(slurp(d / "out.txt").find("bad.yaml:11: materials[0].poisson_ratio: '0.7'; expected a Poisson ratio in (-1, 0.5)"),
+            std::string::npos)
+      << slurp(d / "out.txt");
+  EXPECT_EQ(rc("run " + (d / "missing.yaml").string()), 2);
+  EXPECT_EQ(rc("run --frobnicate"), 2);
+  EXPECT_EQ(rc("frobnicate"), 2);
+  EXPECT_EQ(rc("run --resume " + (d / "nothing").string()), 2);
+  // a fill that cannot fit: exit 2 with the fill's line
+  std::ofstream(d / "full.yaml") << replace(kBase, "count: 300", "count: 30000");
+  EXPECT_EQ(rc("run " + (d / "full.yaml").string() + " --out " + (d / "full").string()), 2);
+  EXPECT_NE(slurp(d / "out.txt").find("full.yaml:21: fill[0]: fill 'bed': placed only"), std::string::npos) << slurp(d / "out.txt");
+}
+
+}  // namespace

@@ -1,0 +1,387 @@
+// Chung & Ooi (2011), "Benchmark tests for verifying discrete element modelling
+// codes at particle impact level", Granular Matter 13:643-656: all eight tests.
+//
+// Parameters come from chung_ooi_2011_test_definitions.csv; expected values
+// from the computed (Hertz, rigid-body gross sliding) and digitised tables in
+// AUGUR_REFERENCE_DIR.  Gravity is off in every impact.  The time step is
+// t_c(Hertz) / 2000 (t_c/1000 or finer makes the Verlet integration error of
+// peak force, overlap, duration and restitution < 0.1 %, well inside 1 %).
+//
+// Rigid plane (tests 2-6): the wall gets a material with E = 1e30 Pa, so
+// E* = E/(1-v^2) and G* = G/(2-v) of the sphere alone (relative error 1e-19),
+// which is what the Hertz summary table assumes for test 2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "verification_helpers.hpp"
+
+using namespace augur;
+using namespace augur::dem;
+using namespace augur::dem::testing;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Material and interaction of one row of the test-definition table.
+struct Definition {
+  Material mat;
+  double radius = 0, mu = 0, e = 1;
+};
+
+Definition definition(int test, const std::string& material) {
+  const Csv csv = read_reference_csv("chung_ooi_2011_test_definitions.csv");
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    if (std::stoi(csv.str(r, "test")) != test || csv.str(r, "material") != material) continue;
+    Definition d;
+    d.mat = Material{material, csv.num(r, "E_Pa"), csv.num(r, "poisson"), csv.num(r, "density_kg_m3")};
+    d.radius = csv.num(r, "radius_m");
+    d.mu = csv.num(r, "friction_mu");
+    const std::string e = csv.str(r, "restitution_en");
+    d.e = e.find("..") == std::string::npos ? std::stod(e) : 1.0;
+    return d;
+  }
+  throw std::runtime_error("no definition for test " + std::to_string(test) + " " + material);
+}
+
+ImpactSetup setup_of(const Definition& d) {
+  ImpactSetup s;
+  s.sphere = d.mat;
+  s.radius = d.radius;
+  s.interaction.friction = d.mu;
+  s.interaction.restitution = d.e;
+  return s;
+}
+
+// Row of the Hertz summary table.
+struct HertzRow {
+  double f_max, delta_max, t_c, v;
+};
+HertzRow hertz_row(const std::string& test, const std::string& material) {
+  const Csv csv = read_reference_csv("chung_ooi_test1_test2_hertz_analytical_summary.csv");
+  for (std::size_t r = 0; r < csv.rows.size(); ++r)
+    if (csv.str(r, "test") == test && csv.str(r, "material") == material)
+      return {csv.num(r, "F_max_N"), csv.num(r, "delta_max_m"), csv.num(r, "contact_duration_s"),
+              csv.num(r, "approach_velocity_m_s")};
+  throw std::runtime_error("no Hertz row " + test + " " + material);
+}
+
+// Peak force, peak overlap, contact duration: within 1 % of Hertz (the brief's
+// tolerance; the table is given to 5 significant digits, the integration error
+// at t_c/2000 is < 0.1 %, the duration is counted in steps of t_c/2000).
+void expect_hertz(const ImpactResult& r, const HertzRow& h, const std::string& what) {
+  ASSERT_TRUE(r.separated) << what;
+  std::printf("%s: F_max err %+.4f %%, delta_max err %+.4f %%, t_c err %+.4f %%\n", what.c_str(),
+              100 * (r.f_max / h.f_max - 1), 100 * (r.delta_max / h.delta_max - 1), 100 * (r.t_c / h.t_c - 1));
+  EXPECT_NEAR(r.f_max / h.f_max, 1.0, 0.01) << what << ": F_max " << r.f_max << " vs " << h.f_max;
+  EXPECT_NEAR(r.delta_max / h.delta_max, 1.0, 0.01) << what << ": delta_max " << r.delta_max << " vs " << h.delta_max;
+  EXPECT_NEAR(r.t_c / h.t_c, 1.0, 0.01) << what << ": t_c " << r.t_c << " vs " << h.t_c;
+}
+
+}  // namespace
+
+// Test 1: two identical spheres, head-on, +/-10 m/s, elastic.
+TEST(ChungOoi, Test1_TwoSpheresElasticNormalImpact) {
+  for (const std::string material : {"glass", "limestone"}) {
+    const Definition d = definition(1, material);
+    const HertzRow h = hertz_row("test1", material);
+    // the table's closed form, recomputed: guards the helper against a wrong E*, R*, m*
+    const double E_star = d.mat.youngs_modulus_Pa / (2 * (1 - d.mat.poisson_ratio * d.mat.poisson_ratio));
+    const double m = sphere_mass(d.mat.density_kg_m3, d.radius);
+    const HertzImpact theory = hertz_impact(E_star, d.radius / 2, m / 2, h.v);
+    EXPECT_NEAR(theory.f_max / h.f_max, 1.0, 1e-3) << material;
+    PairSetup s;
+    s.a = s.b = d.mat;
+    s.r1 = s.r2 = d.radius;
+    s.interaction.friction = d.mu;
+    s.interaction.restitution = d.e;
+    const ImpactResult r = sphere_sphere_impact(s, {0.5 * h.v, 0, 0}, {}, {-0.5 * h.v, 0, 0}, {});
+    expect_hertz(r, h, "test 1 " + material);
+    // elastic: each sphere rebounds at 10 m/s (energy conserved to the integration error)
+    EXPECT_NEAR(r.v.x / (-0.5 * h.v), 1.0, 1e-3) << material;
+    EXPECT_NEAR(r.v2.x / (0.5 * h.v), 1.0, 1e-3) << material;
+  }
+}
+
+// Test 2: sphere on a rigid plane, 0.2 m/s, elastic.
+TEST(ChungOoi, Test2_SphereRigidPlaneElasticNormalImpact) {
+  struct Case {
+    std::string material, table_row;
+    double poisson;  // the table has the Al alloy for nu = 0.30 (the definitions row)
+  };
+  for (const Case& c : {Case{"aluminium alloy", "aluminium_alloy_nu0.30", 0.3}, Case{"magnesium alloy", "magnesium_alloy", 0.35}}) {
+    const Definition d = definition(2, c.material);
+    ASSERT_DOUBLE_EQ(d.mat.poisson_ratio, c.poisson);
+    const HertzRow h = hertz_row("test2", c.table_row);
+    const ImpactResult r = sphere_plane_impact(setup_of(d), {0, 0, -h.v});
+    expect_hertz(r, h, "test 2 " + c.material);
+    EXPECT_NEAR(r.v.z / h.v, 1.0, 1e-3) << c.material;
+  }
+}
+
+// Test 3: normal impact on a plane, restitution e = 0.1 ... 1.0: the rebound /
+// incident speed ratio equals the input e within 1 % (the brief's tolerance;
+// restitution of the Hertz dashpot is velocity independent, so this is a
+// check of the damping calibration, not of a fitted value).
+TEST(ChungOoi, Test3_RestitutionEqualsInput) {
+  for (const std::string material : {"aluminium oxide", "cast iron"}) {
+    Definition d = definition(3, material);
+    for (int k = 1; k <= 10; ++k) {
+      d.e = 0.1 * k;
+      const ImpactResult r = sphere_plane_impact(setup_of(d), {0, 0, -3.9});
+      ASSERT_TRUE(r.separated);
+      const double e_out = r.v.z / 3.9;
+      std::printf("test 3 %s e_in %.1f e_out %.5f err %+.3f %%\n", material.c_str(), d.e, e_out, 100 * (e_out / d.e - 1));
+      EXPECT_NEAR(e_out / d.e, 1.0, 0.01) << material << " e_in=" << d.e << " e_out=" << e_out;
+    }
+  }
+}
+
+namespace {
+
+// Contact-patch (surface point) tangential velocity along +x of a sphere of
+// radius R on a plane z = 0 with spin about y: v_x - R w_y.
+double patch_vx(const ImpactResult& r, double R) { return r.v.x - R * r.w.y; }
+
+}  // namespace
+
+// Test 4: oblique impact, |v| = 3.9 m/s at 5..85 deg from the normal, no spin,
+// Al oxide, mu = 0.092, e = 0.98.  Sign convention of the tables: spin is
+// negative for a sphere moving along +x, i.e. the tables' omega is -w_y here.
+TEST(ChungOoi, Test4_ObliqueImpactVaryingAngle) {
+  const Definition d = definition(4, "aluminium oxide");
+  ASSERT_DOUBLE_EQ(d.mu, 0.092);
+  ASSERT_DOUBLE_EQ(d.e, 0.98);
+  const double R = d.radius, V = 3.9;
+  const Csv rigid = read_reference_csv("chung_ooi_test4_rigid_body_analytical.csv");
+  const Csv dig_et = read_reference_csv("chung_ooi_test4_tangential_COR_vs_angle_digitized_kratos.csv");
+  const Csv dig_w = read_reference_csv("chung_ooi_test4_final_spin_vs_angle_digitized_kratos.csv");
+  for (std::size_t row = 0; row < rigid.rows.size(); ++row) {
+    const double deg = rigid.num(row, "incident_angle_deg");
+    const double th = deg * kPi / 180;
+    const Vec3 v0{V * std::sin(th), 0, -V * std::cos(th)};
+    const ImpactResult r = sphere_plane_impact(setup_of(d), v0);
+    ASSERT_TRUE(r.separated);
+    const double et = r.v.x / v0.x;
+    const double w = -r.w.y;
+    const double rebound = std::atan(patch_vx(r, R) / r.v.z) * 180 / kPi;
+    std::printf("test 4 %4.0f deg: e_t %.4f (rigid %.4f)  w %8.2f (rigid %8.2f)  rebound %7.3f deg (rigid %.3f)\n", deg, et,
+                rigid.num(row, "tangential_COR_et"), w, rigid.num(row, "final_angular_velocity_rad_s"), rebound,
+                rigid.num(row, "contact_patch_rebound_angle_deg"));
+    if (deg >= 35) {
+      // gross sliding throughout the contact: the rigid-body impulse solution
+      // holds exactly for Coulomb friction, 1 % (the brief's tolerance)
+      EXPECT_NEAR(et / rigid.num(row, "tangential_COR_et"), 1.0, 0.01) << deg;
+      EXPECT_NEAR(w / rigid.num(row, "final_angular_velocity_rad_s"), 1.0, 0.01) << deg;
+      // the rebound angle is a small difference at 35 deg (3.7 deg): checked on
+      // its tangent against the incident tangent, 1 % of tan(theta_in)
+      const double tr = std::tan(rigid.num(row, "contact_patch_rebound_angle_deg") * kPi / 180);
+      EXPECT_NEAR(patch_vx(r, R) / r.v.z, tr, 0.01 * std::tan(th)) << deg;
+    }
+  }
+  // below 35 deg (stick / micro-slip) against the digitised DEM curves of the
+  // paper: +/-3 % of full scale (e_t: full scale 1; spin: 620 rad/s), the
+  // accuracy the README states for digitised curves.
+  for (std::size_t row = 0; row < dig_et.rows.size(); ++row) {
+    const double deg = dig_et.num(row, "incident_angle_deg");
+    const double th = deg * kPi / 180;
+    const Vec3 v0{V * std::sin(th), 0, -V * std::cos(th)};
+    const ImpactResult r = sphere_plane_impact(setup_of(d), v0);
+    const double et = r.v.x / v0.x;
+    std::printf("test 4 digitised %5.2f deg: e_t %.4f vs %.4f\n", deg, et, dig_et.num(row, "tangential_COR_et"));
+    EXPECT_NEAR(et, dig_et.num(row, "tangential_COR_et"), 0.03) << deg;
+  }
+  for (std::size_t row = 0; row < dig_w.rows.size(); ++row) {
+    const double deg = dig_w.num(row, "incident_angle_deg");
+    const double th = deg * kPi / 180;
+    const Vec3 v0{V * std::sin(th), 0, -V * std::cos(th)};
+    const ImpactResult r = sphere_plane_impact(setup_of(d), v0);
+    std::printf("test 4 digitised %5.2f deg: w %.2f vs %.2f\n", deg, -r.w.y, dig_w.num(row, "final_angular_velocity_rad_s"));
+    EXPECT_NEAR(-r.w.y, dig_w.num(row, "final_angular_velocity_rad_s"), 0.03 * 620) << deg;
+  }
+}
+
+// Test 5: constant normal velocity 5 m/s, tangential 0.1..70 m/s, e = 1, mu = 0.3.
+// Normalised: Psi1 = Vst/(mu Vcn), Psi2 = V'st/(mu V'cn) (contact patch), spin r w'/(mu Vcn).
+TEST(ChungOoi, Test5_ObliqueImpactVaryingTangentialVelocity) {
+  const Csv gross = read_reference_csv("chung_ooi_test5_gross_sliding_analytical.csv");
+  const Csv dig = read_reference_csv("chung_ooi_test5_normalised_spin_digitized_kratos.csv");
+  for (const std::string material : {"steel", "polyethylene"}) {
+    const Definition d = definition(5, material);
+    const double R = d.radius, vn = 5.0, mu = d.mu;
+    auto run = [&](double psi1, double& psi2, double& spin) {
+      const ImpactResult r = sphere_plane_impact(setup_of(d), {psi1 * mu * vn, 0, -vn});
+      EXPECT_TRUE(r.separated);
+      psi2 = patch_vx(r, R) / (mu * r.v.z);
+      spin = -R * r.w.y / (mu * vn);
+    };
+    for (std::size_t row = 0; row < gross.rows.size(); ++row) {
+      const double psi1 = gross.num(row, "Vst_over_mu_Vcn");
+      // gross sliding throughout needs Psi1 >= 3.5 (1 + e) = 7
+      if (psi1 < 8) continue;
+      double psi2, spin;
+      run(psi1, psi2, spin);
+      std::printf("test 5 %s Psi1 %5.1f: Psi2 %.4f (rigid %.1f), spin %.4f (rigid -5)\n", material.c_str(), psi1, psi2,
+                  gross.num(row, "Vprime_st_over_mu_Vprime_cn"), spin);
+      // 1 % of the tangential impulse: Psi2 = Psi1 - 7, so 1 % of 7 on Psi2; 1 % on the spin
+      EXPECT_NEAR(psi2, gross.num(row, "Vprime_st_over_mu_Vprime_cn"), 0.07) << material << " " << psi1;
+      EXPECT_NEAR(spin / gross.num(row, "r_wprime_over_mu_Vcn"), 1.0, 0.01) << material << " " << psi1;
+    }
+    // the whole digitised DEM spin curve: +/-3 % of full scale (5)
+    const std::string series = material == "steel" ? "Steel" : "Polyethylene";
+    for (std::size_t row = 0; row < dig.rows.size(); ++row) {
+      if (dig.str(row, "series") != series) continue;
+      const double psi1 = dig.num(row, "Vst_over_mu_Vcn");
+      double psi2, spin;
+      run(psi1, psi2, spin);
+      std::printf("test 5 %s digitised Psi1 %6.3f: spin %.4f vs %.4f\n", material.c_str(), psi1, spin, dig.num(row, "r_w_prime_over_mu_Vcn"));
+      EXPECT_NEAR(spin, dig.num(row, "r_w_prime_over_mu_Vcn"), 0.15) << material << " " << psi1;
+    }
+  }
+}
+
+namespace {
+
+// beta = -V'st/Vst for a sphere with no centre tangential velocity and a spin
+// giving the contact point tangential velocity Vst = Vcn / (chi / 2.1) (test 6),
+// with chi = 3.5 mu (1 + e) Vcn / Vst.
+double test6_beta(const ImpactSetup& s, double chi, double vn) {
+  const double k = 3.5 * s.interaction.friction * (1 + s.interaction.restitution);
+  const double vst = k * vn / chi;
+  const double R = s.radius;
+  // patch velocity v_x - R w_y = vst  ->  w_y = -vst / R
+  const ImpactResult r = sphere_plane_impact(s, {0, 0, -vn}, {0, -vst / R, 0});
+  EXPECT_TRUE(r.separated);
+  return -patch_vx(r, R) / vst;
+}
+
+// The same with two spheres (test 8): small sphere 1 (radius r1) spinning
+// about y, hitting sphere 2 (r2, density rho2) at rest; the line of centres is x
+// and the relative patch velocity is along z.
+double test8_beta(const PairSetup& s, double chi, double vn) {
+  const double k = 3.5 * s.interaction.friction * (1 + s.interaction.restitution);
+  const double vst = k * vn / chi;
+  const ImpactResult r = sphere_sphere_impact(s, {vn, 0, 0}, {0, vst / s.r1, 0}, {}, {});
+  EXPECT_TRUE(r.separated);
+  const double a1 = s.r1, a2 = s.r2;
+  // omega x r with r = a1 x-hat: (0, w_y, 0) x (a1, 0, 0) = (0, 0, -w_y a1)
+  const double p1 = r.v.z - r.w.y * a1;
+  // sphere 2, r = -a2 x-hat: (0, w_y, 0) x (-a2, 0, 0) = (0, 0, +w_y a2)
+  const double p2 = r.v2.z + r.w2.y * a2;
+  return -(p1 - p2) / (-vst);
+}
+
+}  // namespace
+
+// Test 6: constant normal velocity 0.2 m/s, varying spin, mu = 0.4, e = 0.5.
+TEST(ChungOoi, Test6_ImpactVaryingSpin) {
+  const Csv gross = read_reference_csv("chung_ooi_test6_test8_gross_sliding_analytical.csv");
+  const Csv dig = read_reference_csv("chung_ooi_test8_beta_vs_chi_digitized_kratos.csv");
+  for (const std::string material : {"aluminium alloy", "nylon"}) {
+    const Definition d = definition(6, material);
+    ASSERT_DOUBLE_EQ(d.mu, 0.4);
+    ASSERT_DOUBLE_EQ(d.e, 0.5);
+    const ImpactSetup s = setup_of(d);
+    const double vn = 0.2;
+    for (std::size_t row = 0; row < gross.rows.size(); ++row) {
+      const double x = gross.num(row, "x (chi, or tan incident)"), y = gross.num(row, "y (beta, or tan recoil)");
+      const bool is_tan = gross.str(row, "case").find("tan(recoil)") != std::string::npos;
+      if (!is_tan) {
+        const double beta = test6_beta(s, x, vn);
+        std::printf("test 6 %s chi %.2f: beta %.4f (gross sliding %.2f)\n", material.c_str(), x, beta, y);
+        // beta = chi - 1: 1 % of the impulse ratio (|beta| + chi = 1), i.e. +/-0.01
+        EXPECT_NEAR(beta, y, 0.01) << material << " chi " << x;
+      } else {
+        // tan(incident) = Vst / Vcn; tan(recoil) = V'st / V'cn: 1 % of tan(incident)
+        const double chi = 3.5 * d.mu * (1 + d.e) / x;
+        const double beta = test6_beta(s, chi, vn);
+        const double tan_recoil = -beta * x / d.e;
+        std::printf("test 6 %s tan_in %.2f: tan_recoil %.4f (gross sliding %.2f)\n", material.c_str(), x, tan_recoil, y);
+        EXPECT_NEAR(tan_recoil, y, 0.01 * x) << material << " tan " << x;
+      }
+    }
+    // whole digitised curve (Test 6): +/-3 % of full scale (beta spans -0.9..0.1, i.e. 1)
+    for (std::size_t row = 0; row < dig.rows.size(); ++row) {
+      if (dig.str(row, "series") != "Sphere vs rigid surface (Test 6)") continue;
+      const double chi = dig.num(row, "chi=3.5*mu*(1+e)*Vcn/Vst"), y = dig.num(row, "beta=-V'st/Vst");
+      const double beta = test6_beta(s, chi, vn);
+      std::printf("test 6 %s digitised chi %.3f: beta %.4f vs %.4f\n", material.c_str(), chi, beta, y);
+      EXPECT_NEAR(beta, y, 0.03) << material << " chi " << chi;
+    }
+  }
+}
+
+// Test 7: two identical spheres, +/-0.2 m/s, opposite spins +w / -w about one
+// axis: the contact points move together, so no friction acts and the spins
+// and (zero) tangential velocities are unchanged.  1 % on the spin; the
+// tangential centre velocity below 1e-6 of R w (round-off).
+TEST(ChungOoi, Test7_OppositeSpinsUnchanged) {
+  const Csv csv = read_reference_csv("chung_ooi_test7_final_vs_initial_spin_kratos.csv");
+  for (const std::string material : {"aluminium alloy", "copper"}) {
+    const Definition d = definition(7, material);
+    PairSetup s;
+    s.a = s.b = d.mat;
+    s.r1 = s.r2 = d.radius;
+    s.interaction.friction = d.mu;
+    s.interaction.restitution = d.e;
+    for (std::size_t row = 0; row < csv.rows.size(); ++row) {
+      const double w0 = csv.num(row, "initial_angular_velocity_rad_s");
+      const double w_expected = csv.num(row, "final_angular_velocity_rad_s");
+      const ImpactResult r = sphere_sphere_impact(s, {0.2, 0, 0}, {0, 0, w0}, {-0.2, 0, 0}, {0, 0, -w0});
+      ASSERT_TRUE(r.separated);
+      EXPECT_NEAR(r.w.z / w_expected, 1.0, 0.01) << material << " w0 " << w0;
+      EXPECT_NEAR(r.w2.z / -w_expected, 1.0, 0.01) << material << " w0 " << w0;
+      EXPECT_LT(std::hypot(r.v.y, r.v.z), 1e-6 * d.radius * w0) << material;
+      EXPECT_LT(std::hypot(r.v2.y, r.v2.z), 1e-6 * d.radius * w0) << material;
+      // the normal restitution holds in the pair contact too
+      EXPECT_NEAR(-r.v.x / 0.2, d.e, 0.01 * d.e) << material;
+    }
+  }
+}
+
+// Test 8: a small sphere (Al alloy, R1 = 0.1 m) spinning hits a big one at rest
+// (R2 = 5 R1, density 1000x: PySPH's case A geometry, m2 = 1.25e5 m1), normal
+// 0.2 m/s, mu = 0.4, e = 0.5.  The big sphere is effectively a rigid plane
+// (mass and inertia ratios 1e-5), and with the same material the ratio of
+// tangential to normal stiffness equals test 6's, so beta(chi) must follow the
+// test 6 result: 1 % (+/-0.01 on beta) against our own test 6 over the whole
+// curve, 1 % against beta = chi - 1 in gross sliding, +/-3 % full scale against
+// the paper's digitised case A for chi <= 8 (beyond, case A and B of the
+// figure differ from each other and from test 6: geometry not verified).
+TEST(ChungOoi, Test8_TwoDifferentSpheresVaryingSpin) {
+  const Definition d = definition(6, "aluminium alloy");
+  PairSetup s;
+  s.a = d.mat;
+  s.b = d.mat;
+  s.b.density_kg_m3 = 1000 * d.mat.density_kg_m3;
+  s.r1 = d.radius;
+  s.r2 = 5 * d.radius;
+  s.interaction.friction = d.mu;
+  s.interaction.restitution = d.e;
+  const ImpactSetup s6 = setup_of(d);
+  const double vn = 0.2;
+  const Csv gross = read_reference_csv("chung_ooi_test6_test8_gross_sliding_analytical.csv");
+  for (std::size_t row = 0; row < gross.rows.size(); ++row) {
+    if (gross.str(row, "case").find("tan(recoil)") != std::string::npos) continue;
+    const double chi = gross.num(row, "x (chi, or tan incident)");
+    const double beta = test8_beta(s, chi, vn);
+    std::printf("test 8 chi %.2f: beta %.4f (gross sliding %.2f)\n", chi, beta, gross.num(row, "y (beta, or tan recoil)"));
+    EXPECT_NEAR(beta, gross.num(row, "y (beta, or tan recoil)"), 0.01) << chi;
+  }
+  const Csv dig = read_reference_csv("chung_ooi_test8_beta_vs_chi_digitized_kratos.csv");
+  for (std::size_t row = 0; row < dig.rows.size(); ++row) {
+    if (dig.str(row, "series") != "Two spheres impact (case A)") continue;
+    const double chi = dig.num(row, "chi=3.5*mu*(1+e)*Vcn/Vst"), y = dig.num(row, "beta=-V'st/Vst");
+    const double beta = test8_beta(s, chi, vn);
+    const double beta6 = test6_beta(s6, chi, vn);
+    std::printf("test 8 digitised chi %.3f: beta %.4f, test 6 %.4f, case A %.4f\n", chi, beta, beta6, y);
+    EXPECT_NEAR(beta, beta6, 0.01) << chi;
+    if (chi <= 8) {
+      EXPECT_NEAR(beta, y, 0.03) << chi;
+    }
+  }
+}
