@@ -240,6 +240,8 @@ class Runner {
     const dem::MassLedger& L = s.ledger;
     const double present = sim_->particle_mass_kg();
     const dem::Energies e = sim_->energies();
+    double backlog = 0;  // mass the inlets owed but could not place (blocked inlet region)
+    for (double d : L.inlet_debt_kg) backlog += d;
     io::JsonValue::Object outlets, walls;
     for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
       outlets.emplace_back(sc_.model.outlets[k].name,
@@ -282,10 +284,13 @@ class Runner {
                                    {"discharged_kg", L.discharged_kg},
                                    {"lost_kg", L.lost_kg},
                                    {"lost_particles", L.lost},
-                                   {"closure_error_kg", L.inserted_kg - present - L.discharged_kg - L.lost_kg}}},
+                                   {"closure_error_kg", L.inserted_kg - present - L.discharged_kg - L.lost_kg},
+                                   {"inlet_backlog_kg", backlog}}},
             {"outlets", outlets},
             {"walls_final", walls},
             {"state_hash", std::string(hash)}});
+    if (backlog > 1e-3 * std::max(L.inserted_kg, 1e-30))
+      std::fprintf(stderr, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n", backlog);
     if (L.lost > 0)
       std::fprintf(stderr, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",
                    static_cast<long long>(L.lost), L.lost_kg);

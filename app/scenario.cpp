@@ -192,6 +192,11 @@ class Obj {
   std::set<std::string> known_;
 };
 
+bool fs_exists(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::exists(p, ec);
+}
+
 const auto positive = [](double x) { return x > 0; };
 const auto non_negative = [](double x) { return x >= 0; };
 const auto any = [](double) { return true; };
@@ -363,6 +368,9 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
       const double scale = w.num("unit_scale", "a factor > 0 from file units to metres (e.g. 0.001 for mm); mesh files carry no units", positive);
       std::filesystem::path p(file);
       if (p.is_relative()) p = base_dir / p;
+      std::error_code ec;
+      if (fs_exists(p) && !std::filesystem::is_regular_file(p, ec))
+        w.fail("file", "a regular mesh file, but " + p.string() + " is a folder or a device");
       auto mesh = std::make_shared<dem::TriMesh>();
       try {
         *mesh = dem::load_mesh(p.string(), scale);

@@ -10,3 +10,7 @@ add_library(augur_dem
   contact/registry.cpp)
 target_include_directories(augur_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(augur_dem PUBLIC OpenMP::OpenMP_CXX PRIVATE augur_options PkgConfig::ASSIMP)
+# the contact kernels (compiled in registry.cpp) may evaluate both sides of a
+# select, so that their loops vectorise; no floating-point traps are used
+# anywhere, values and rounding are unchanged (this is not -ffast-math)
+set_source_files_properties(contact/registry.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

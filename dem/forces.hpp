@@ -42,7 +42,9 @@ inline void wall_contact(const Model& model, State& st, std::size_t i, const Vec
   const Vec3 tc = arm * cross(cf.f_t, k.n) + cf.m_roll;  // torque about the centre
   fi += cf.force;
   ti += tc;
-  const Vec3 M = ws.X_WB.to_world(w.moment_point);
+  const Quat& q = ws.X_WB.q;  // unturned body frame (every fixed wall): no rotation
+  const Vec3 M = q.w != 1.0 || q.x != 0.0 || q.y != 0.0 || q.z != 0.0 ? ws.X_WB.to_world(w.moment_point)
+                                                                      : ws.X_WB.p + w.moment_point;
   load.force_N -= cf.force;
   load.torque_Nm -= cross(c - M, cf.force) + tc;
   ++th.wall_contacts;
@@ -138,6 +140,60 @@ void wall_forces(const Model& model, State& st, Workspace& ws, Workspace::Thread
   P.torque[i] += ti;
 }
 
+// Touching pairs gathered in structure-of-arrays form, so that the contact
+// law runs as one branch-free loop over the batch, which the compiler turns
+// into vector instructions (several contacts per instruction); the results
+// are then added to the particles in the order the pairs were found.
+struct PairBatch {
+  static constexpr int kSize = 64;
+  int n = 0;
+  std::uint32_t i[kSize], j[kSize];
+  std::int64_t k[kSize];                         // list slot (history)
+  const PairCoeffs* pc[kSize];                   // several materials only
+  double dx[kSize], dy[kSize], dz[kSize], r2[kSize];  // d = x_i - x_j (image)
+  double ri[kSize], rj[kSize], mi[kSize], mj[kSize];
+  double vx[kSize], vy[kSize], vz[kSize];        // v_i - v_j
+  double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
+  Vec3 xi[kSize], m_roll[kSize];                 // history, copied in and out
+  // force on i, torques on i and j, overlap / min radius
+  double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
+  double ratio[kSize];
+};
+
+template <class Law, bool kSingleMaterial>
+void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) {
+  const int n = bt.n;
+#pragma GCC ivdep
+  for (int c = 0; c < n; ++c) {
+    const double ri = bt.ri[c], rj = bt.rj[c], mi = bt.mi[c], mj = bt.mj[c];
+    const double rsum = ri + rj;
+    // 1/r = r (1/r2): the division runs beside the square root, not after it
+    const double inv_r2 = 1.0 / bt.r2[c];
+    const double r = std::sqrt(bt.r2[c]);
+    ContactKinematics kin;
+    kin.n = (r * inv_r2) * Vec3{bt.dx[c], bt.dy[c], bt.dz[c]};
+    kin.delta = rsum - r;
+    const double ai = ri - 0.5 * kin.delta, aj = rj - 0.5 * kin.delta;  // centre-to-contact arms
+    const Vec3 wi{bt.wix[c], bt.wiy[c], bt.wiz[c]}, wj{bt.wjx[c], bt.wjy[c], bt.wjz[c]};
+    kin.v_rel = Vec3{bt.vx[c], bt.vy[c], bt.vz[c]} - cross(ai * wi + aj * wj, kin.n);
+    kin.w_rel = wi - wj;
+    kin.m_eff = mi * mj / (mi + mj);
+    kin.r_eff = ri * rj / rsum;
+    if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
+    ContactHistory h;
+    if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
+    if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
+    const PairCoeffs& pc = kSingleMaterial ? pc0 : *bt.pc[c];
+    const ContactForce cf = Law::eval(pc, kin, dt, h);
+    const Vec3 ftxn = cross(cf.f_t, kin.n);
+    const Vec3 ti = ai * ftxn + cf.m_roll, tj = aj * ftxn - cf.m_roll;
+    bt.fx[c] = cf.force.x, bt.fy[c] = cf.force.y, bt.fz[c] = cf.force.z;
+    bt.tix[c] = ti.x, bt.tiy[c] = ti.y, bt.tiz[c] = ti.z;
+    bt.tjx[c] = tj.x, bt.tjy[c] = tj.y, bt.tjz[c] = tj.z;
+    bt.ratio[c] = kin.delta / std::min(ri, rj);
+  }
+}
+
 template <class Law>
 void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& rep) {
   Particles& P = st.particles;
@@ -183,61 +239,70 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
     const std::size_t side_lo = static_cast<std::size_t>(th.lo);
     std::int64_t pair_contacts = 0;
     double max_overlap_ratio = 0;
+    PairBatch batch;
+    // the batch's contacts: evaluated, then added to both particles, history stored back
+    auto flush = [&] {
+      if (single_material) evaluate_pairs<Law, true>(batch, pc0, dt);
+      else evaluate_pairs<Law, false>(batch, pc0, dt);
+      for (int c = 0; c < batch.n; ++c) {
+        const std::size_t i = batch.i[c], j = batch.j[c];
+        const Vec3 fc{batch.fx[c], batch.fy[c], batch.fz[c]};
+        f[i] += fc;
+        tq[i] += Vec3{batch.tix[c], batch.tiy[c], batch.tiz[c]};
+        const Vec3 tj{batch.tjx[c], batch.tjy[c], batch.tjz[c]};
+        if (static_cast<std::int64_t>(j) < b) {
+          f[j] -= fc;
+          tq[j] += tj;
+        } else {
+          side_f[j - side_lo] -= fc;
+          side_t[j - side_lo] += tj;
+        }
+        if constexpr (Law::kTangentialHistory) hist_xi[batch.k[c]] = batch.xi[c];
+        if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
+        max_overlap_ratio = std::max(max_overlap_ratio, batch.ratio[c]);
+      }
+      pair_contacts += batch.n;
+      batch.n = 0;
+    };
     for (std::int64_t i = a; i < b; ++i) {
       const Vec3 xi = x[i], vi = v[i], wi = w[i];
       const double ri = radius[i], mi = mass[i];
       const int mati = material[i];
-      Vec3 fi, ti;
       const std::int64_t kend = offset[i + 1];
       for (std::int64_t k = offset[i]; k < kend; ++k) {
         const std::uint32_t code = partner[k];
         const std::size_t j = code & kIndexMask;
         // d = x_i - x_j (image), n = d / |d| points from j to i
         const Vec3 d = xi - x[j] - image_shift[code >> kImageShift];
-        const double rsum = ri + radius[j];
+        const double rj = radius[j];
+        const double rsum = ri + rj;
         const double r2 = norm2(d);
         if (r2 >= rsum * rsum) {
           if constexpr (Law::kTangentialHistory) hist_xi[k] = {};
           if constexpr (Law::kRollingHistory) hist_roll[k] = {};
           continue;
         }
-        // 1/r = r (1/r2): the division runs beside the square root, not after it
-        const double inv_r2 = 1.0 / r2;
-        const double r = std::sqrt(r2);
-        const double rj = radius[j], mj = mass[j];
-        ContactKinematics kin;
-        kin.n = (r * inv_r2) * d;
-        kin.delta = rsum - r;
-        const double ai = ri - 0.5 * kin.delta, aj = rj - 0.5 * kin.delta;  // centre-to-contact arms
-        kin.v_rel = vi - v[j] - cross(ai * wi + aj * w[j], kin.n);
-        kin.w_rel = wi - w[j];
-        kin.m_eff = mi * mj / (mi + mj);
-        kin.r_eff = ri * rj / rsum;
-        if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
-        ContactHistory h;
-        if constexpr (Law::kTangentialHistory) h.xi = &hist_xi[k];
-        if constexpr (Law::kRollingHistory) h.m_roll = &hist_roll[k];
-        const PairCoeffs& pc = single_material ? pc0 : model.materials.pair(mati, material[j]);
-        const ContactForce cf = Law::eval(pc, kin, dt, h);
-        const Vec3 ftxn = cross(cf.f_t, kin.n);
-        fi += cf.force;
-        ti += ai * ftxn + cf.m_roll;
-        const Vec3 tj = aj * ftxn - cf.m_roll;
-        if (static_cast<std::int64_t>(j) < b) {
-          f[j] -= cf.force;
-          tq[j] += tj;
-        } else {
-          side_f[j - side_lo] -= cf.force;
-          side_t[j - side_lo] += tj;
-        }
-        ++pair_contacts;
-        const double rmin = std::min(ri, rj);  // divide only for a new maximum
-        if (kin.delta > max_overlap_ratio * rmin) max_overlap_ratio = std::max(max_overlap_ratio, kin.delta / rmin);
+        // touching: into the batch
+        const int c = batch.n++;
+        batch.i[c] = static_cast<std::uint32_t>(i);
+        batch.j[c] = static_cast<std::uint32_t>(j);
+        batch.k[c] = k;
+        batch.dx[c] = d.x, batch.dy[c] = d.y, batch.dz[c] = d.z;
+        batch.r2[c] = r2;
+        batch.ri[c] = ri, batch.rj[c] = rj;
+        batch.mi[c] = mi, batch.mj[c] = mass[j];
+        const Vec3 dv = vi - v[j], wj = w[j];
+        batch.vx[c] = dv.x, batch.vy[c] = dv.y, batch.vz[c] = dv.z;
+        batch.wix[c] = wi.x, batch.wiy[c] = wi.y, batch.wiz[c] = wi.z;
+        batch.wjx[c] = wj.x, batch.wjy[c] = wj.y, batch.wjz[c] = wj.z;
+        if constexpr (Law::kTangentialHistory) batch.xi[c] = hist_xi[k];
+        if constexpr (Law::kRollingHistory) batch.m_roll[c] = hist_roll[k];
+        if (!single_material) batch.pc[c] = &model.materials.pair(mati, material[j]);
+        if (batch.n == PairBatch::kSize) flush();
       }
-      f[i] += fi;
-      tq[i] += ti;
       wall_forces<Law>(model, st, ws, th, static_cast<std::size_t>(i));
     }
+    flush();
     th.pair_contacts += pair_contacts;
     th.max_overlap_ratio = std::max(th.max_overlap_ratio, max_overlap_ratio);
 #pragma omp barrier

@@ -113,19 +113,26 @@ void Simulation::kick(double h) {
   }
 }
 
-double Simulation::drift() {
+double Simulation::drift(int& leaving) {
   Particles& P = state_.particles;
   const double dt = model_.dt_s, h = 0.5 * dt;
   const Vec3 g = model_.gravity_m_s2;
   const std::int64_t n = static_cast<std::int64_t>(P.size());
+  const Domain& D = model_.domain;
   double d2max = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : d2max)
+  int found = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : d2max) reduction(+ : found)
   for (std::int64_t i = 0; i < n; ++i) {
     P.v[i] += h * (P.inv_mass[i] * P.f[i] + g);
     P.omega[i] += (h * P.inv_inertia[i]) * P.torque[i];
     P.x[i] += dt * P.v[i];
-    d2max = std::max(d2max, norm2(P.x[i] - P.x_build[i]));
+    const Vec3 x = P.x[i];
+    d2max = std::max(d2max, norm2(x - P.x_build[i]));
+    bool out = !std::isfinite(x.x + x.y + x.z) || !D.contains(x);
+    for (const auto& o : model_.outlets) out = out || o.region.contains(x);
+    found += out ? 1 : 0;
   }
+  leaving = found;
   return std::sqrt(d2max);
 }
 
@@ -144,21 +151,12 @@ double Simulation::wall_displacement_bound() const {
   return d;
 }
 
-void Simulation::remove_sinks() {
+// `leaving`: how many particles drift() found outside the domain or in an outlet
+void Simulation::remove_sinks(int leaving) {
   Particles& P = state_.particles;
   const std::size_t n = P.size();
   const Domain& D = model_.domain;
-  // which[i]: 0 keep, 1 lost, 2 + k discharged through outlet k
-  int found = 0;
-  const std::int64_t sn = static_cast<std::int64_t>(n);
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : found)
-  for (std::int64_t i = 0; i < sn; ++i) {
-    const Vec3& x = P.x[i];
-    bool out = !std::isfinite(x.x + x.y + x.z) || !D.contains(x);
-    for (const auto& o : model_.outlets) out = out || o.region.contains(x);
-    found += out ? 1 : 0;
-  }
-  if (found == 0) return;
+  if (leaving == 0) return;
   std::vector<std::uint8_t> keep(n, 1);
   MassLedger& M = state_.ledger;
   for (std::size_t i = 0; i < n; ++i) {
@@ -186,13 +184,14 @@ void Simulation::step() {
   const double dt = model_.dt_s;
   if (!state_.lists_valid) refresh_forces();
   // 1. half kick and drift
-  const double moved = drift();
+  int leaving = 0;
+  const double moved = drift(leaving);
   ++state_.step;
   state_.time_s = static_cast<double>(state_.step) * dt;
   // 2. walls
   move_walls();
   // 3-4. sinks and sources
-  remove_sinks();
+  remove_sinks(leaving);
   feed_inlets();
   // 5. lists
   const double skin = model_.skin_m;

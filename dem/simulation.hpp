@@ -73,9 +73,11 @@ class Simulation {
  private:
   void validate() const;
   void kick(double half_dt);
-  double drift();                     // returns max displacement since the last list build
+  // returns max displacement since the last list build; `leaving` counts the
+  // particles now outside the domain or inside an outlet (the sinks' scan, fused)
+  double drift(int& leaving);
   void move_walls();
-  void remove_sinks();
+  void remove_sinks(int leaving);
   void feed_inlets();
   void rebuild_lists();
   double wall_displacement_bound() const;

@@ -24,8 +24,11 @@ double Wall::reach(const Vec3& domain_lo, const Vec3& domain_hi) const {
 WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c) {
   WallTouch t;
   if (w.kind == Wall::Kind::plane) {
-    const Vec3 p0 = s.X_WB.to_world(w.point);
-    t.n = rotate(s.X_WB.q, w.normal);
+    // unturned body frame (every fixed wall): R = 1, no rotation needed
+    const Quat& q = s.X_WB.q;
+    const bool turned = q.w != 1.0 || q.x != 0.0 || q.y != 0.0 || q.z != 0.0;
+    const Vec3 p0 = turned ? s.X_WB.to_world(w.point) : s.X_WB.p + w.point;
+    t.n = turned ? rotate(q, w.normal) : w.normal;
     t.gap = dot(c - p0, t.n);
     t.point = c - t.gap * t.n;
     return t;

@@ -68,7 +68,7 @@ Type string_type() {
   return t;
 }
 
-// scalar attribute of a native type
+// HDF5 memory type of T, and scalar attributes of it
 template <class T>
 hid_t native();
 template <> hid_t native<double>() { return H5T_NATIVE_DOUBLE; }
@@ -187,7 +187,7 @@ fs::path csv_path(const fs::path& dir) { return dir / "series.csv"; }
 
 }  // namespace
 
-ParticleView view(const dem::State& s) {
+ParticleView particle_view(const dem::State& s) {
   const auto& p = s.particles;
   return {s.time_s, s.step, p.id, p.material, p.radius, p.x, p.v, p.omega};
 }
@@ -235,6 +235,7 @@ RunOutput RunOutput::create(const fs::path& dir, const RunInfo& info, std::vecto
     }
     check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
   }
+  out.step_col_ = out.column("step");
   out.csv_.open(csv_path(dir), std::ios::binary | std::ios::trunc);
   if (!out.csv_) throw std::runtime_error("RunOutput: cannot write " + csv_path(dir).string());
   out.csv_ << csv_header(out.columns_) << std::flush;
@@ -257,7 +258,8 @@ RunOutput RunOutput::reopen(const fs::path& dir, std::int64_t resume_step, Outpu
       data.push_back(read_doubles(d));
     }
     // rows: the leading ones with step <= resume_step (steps never decrease)
-    const std::vector<double> step = data.at(out.column("step"));
+    out.step_col_ = out.column("step");
+    const std::vector<double> step = data[out.step_col_];
     const auto keep = static_cast<std::size_t>(
         std::find_if(step.begin(), step.end(), [&](double s) { return s > static_cast<double>(resume_step); }) -
         step.begin());
@@ -269,6 +271,7 @@ RunOutput RunOutput::reopen(const fs::path& dir, std::int64_t resume_step, Outpu
       check(H5Dset_extent(d, &k), "truncate /series/" + out.columns_[c].name);
     }
     out.rows_ = static_cast<std::int64_t>(keep);
+    if (keep) out.last_step_ = step[keep - 1];
     // snapshots: drop from the first one past resume_step
     Group parts(H5Gopen2(f, "particles", H5P_DEFAULT), "open /particles");
     for (std::size_t k2 = 0; exists(parts, snap_name(k2)); ++k2) {
@@ -308,6 +311,8 @@ RunOutput::RunOutput(RunOutput&& o) noexcept
       snaps_(std::move(o.snaps_)),
       pending_(std::move(o.pending_)),
       rows_(o.rows_),
+      step_col_(o.step_col_),
+      last_step_(o.last_step_),
       csv_(std::move(o.csv_)),
       open_(o.open_) {
   o.open_ = false;
@@ -325,6 +330,8 @@ RunOutput& RunOutput::operator=(RunOutput&& o) noexcept {
     snaps_ = std::move(o.snaps_);
     pending_ = std::move(o.pending_);
     rows_ = o.rows_;
+    step_col_ = o.step_col_;
+    last_step_ = o.last_step_;
     csv_ = std::move(o.csv_);
     open_ = o.open_;
     o.open_ = false;
@@ -350,6 +357,8 @@ void RunOutput::append_row(const std::vector<double>& row) {
   if (row.size() != columns_.size())
     throw std::invalid_argument("RunOutput: row has " + std::to_string(row.size()) + " values, expected " +
                                 std::to_string(columns_.size()));
+  if (!(row[step_col_] >= last_step_)) throw std::invalid_argument("RunOutput: row steps must not decrease");
+  last_step_ = row[step_col_];
   pending_.push_back(row);
   if (pending_.size() >= std::max<std::size_t>(opt_.flush_rows, 1)) flush();
 }

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -53,7 +54,7 @@ struct ParticleView {
   std::span<const Vec3> velocity_m_s;
   std::span<const Vec3> angular_velocity_rad_s;
 };
-ParticleView view(const dem::State& s);
+ParticleView particle_view(const dem::State& s);  // the particles of a solver state
 
 struct OutputOptions {
   std::size_t flush_rows = 1;  // rows buffered before they go to run.h5 and series.csv
@@ -77,8 +78,8 @@ class RunOutput {
   ~RunOutput();  // close()s; errors are swallowed there, so call close() to see them
 
   void write_snapshot(const ParticleView& p);   // /particles/NNNNNN, then run.xmf
-  void write_snapshot(const dem::State& s) { write_snapshot(view(s)); }
-  void append_row(const std::vector<double>& row);  // one value per column, in column order
+  void write_snapshot(const dem::State& s) { write_snapshot(particle_view(s)); }
+  void append_row(const std::vector<double>& row);  // one value per column, in column order; step never decreases
   void flush();   // writes buffered rows (call before taking a checkpoint)
   void close();   // flush; idempotent
 
@@ -88,13 +89,12 @@ class RunOutput {
   std::int64_t rows() const { return rows_ + static_cast<std::int64_t>(pending_.size()); }
   std::int64_t snapshots() const { return static_cast<std::int64_t>(snaps_.size()); }
 
+ private:
   struct SnapshotInfo {
     double time_s;
     std::int64_t step;
     std::int64_t n;
   };
-
- private:
   RunOutput() = default;
   void write_xmf() const;
 
@@ -104,6 +104,8 @@ class RunOutput {
   std::vector<SnapshotInfo> snaps_;
   std::vector<std::vector<double>> pending_;  // rows not yet in run.h5
   std::int64_t rows_ = 0;                     // rows in run.h5
+  std::size_t step_col_ = 0;
+  double last_step_ = -std::numeric_limits<double>::infinity();  // step of the last row
   std::ofstream csv_;
   bool open_ = false;
 };

@@ -5,7 +5,7 @@ augur: 1
 name: drum
 seed: 7
 time:
-  end_s: 2.0
+  end_s: 1.5
   rayleigh_fraction: 0.2
 contact: {normal: hertz, damping: restitution, tangential: mindlin, rolling: cdt}
 materials:

@@ -3,10 +3,11 @@
 
 usage: /usr/bin/python3 scripts/plot_run.py RUN_DIR [-o OUT.png]
 
-Panels (each only when its columns exist): energies, contact counts, particle
-count, mass ledger (with the mass present = inserted - discharged - lost), one
-force and one torque panel per wall (columns "<wall>.force_*", "<wall>.torque_*"),
-and the remaining columns grouped by unit.  Units come from the `unit`
+Panels (each only when its columns exist): energies, potential energy, contact
+counts, particle count, mass ledger (mass present = inserted - discharged - lost
+when no mass_present_kg column), discharged mass and mass flow per outlet
+("outlet.<name>.*"), one force and one torque panel per wall ("<wall>.force_*",
+"<wall>.torque_*"), and the remaining columns grouped by unit.  Units come from the `unit`
 attributes in run.h5 when h5py can read it, else from the name suffix.
 """
 import argparse
@@ -77,18 +78,23 @@ def main():
             used.update(sel)
             panels.append((title, [(n, cols[n]) for n in sel], unit if unit is not None else units[sel[0]]))
 
-    take("Energy", [n for n in names if "energy" in n])
+    take("Energy", [n for n in names if "energy" in n and "potential" not in n])
+    take("Potential energy", [n for n in names if "potential_energy" in n])
     take("Contacts", [n for n in names if n.endswith("contacts")], "1")
     take("Particles", [n for n in names if n in ("particles", "particle_count")], "1")
     ledger = [n for n in names if n.startswith("mass_") and n.endswith("_kg")]
     if ledger:
         curves = [(n, cols[n]) for n in ledger]
         need = ("mass_inserted_kg", "mass_discharged_kg", "mass_lost_kg")
-        if all(n in cols for n in need):
+        if all(n in cols for n in need) and "mass_present_kg" not in cols:
             present = [i - d - l for i, d, l in zip(*(cols[n] for n in need))]
             curves.append(("present (inserted - discharged - lost)", present))
         used.update(ledger)
         panels.append(("Mass ledger", curves, "kg"))
+    outlets = list(dict.fromkeys(m.group(1) for n in names if (m := re.match(r"^(outlet\.[^.]+)\.", n))))
+    for o in outlets:
+        take(f"{o} discharged", [n for n in names if n.startswith(o + ".") and n.endswith("_kg")])
+        take(f"{o} mass flow", [n for n in names if n.startswith(o + ".") and n.endswith("_kg_s")])
     walls = []
     for n in names:
         m = re.match(r"^(.+)\.(force|torque)", n)
@@ -121,7 +127,7 @@ def main():
         ax.xaxis.set_tick_params(labelbottom=True)
         ax.set_xlabel(f"{xname} [{xunit or '-'}]")
     fig.suptitle(os.path.basename(os.path.abspath(a.run_dir)))
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / fig.get_figheight()))  # room for the title
     out = a.output or os.path.join(a.run_dir, "plots.png")
     fig.savefig(out, dpi=120)
     print(out)

@@ -5,7 +5,13 @@
 // particles that leave the domain.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -15,6 +21,7 @@
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "dem/simulation.hpp"
+#include "hdf5.h"
 
 namespace fs = std::filesystem;
 using augur::app::parse_scenario;
@@ -284,6 +291,39 @@ TEST(Cli, ExitCodesAndHelp) {
   std::ofstream(d / "full.yaml") << replace(kBase, "count: 300", "count: 30000");
   EXPECT_EQ(rc("run " + (d / "full.yaml").string() + " --out " + (d / "full").string()), 2);
   EXPECT_NE(slurp(d / "out.txt").find("full.yaml:21: fill[0]: fill 'bed': placed only"), std::string::npos) << slurp(d / "out.txt");
+}
+
+// A real SIGTERM in the middle of a run: the run stops with exit code 130,
+// run.h5 opens, and `--resume` finishes it with the uninterrupted result.
+TEST(Cli, SigtermKeepsWhatWasComputed) {
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
+  const fs::path d = scratch("sigterm");
+  std::ofstream(d / "case.yaml") << replace(kBase, "  end_s: 0.01", "  end_s: 0.3");
+  const std::string out = (d / "run").string(), whole = (d / "whole").string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(augur.c_str(), augur.c_str(), "run", (d / "case.yaml").c_str(), "--out", out.c_str(), "--quiet", nullptr);
+    _exit(99);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130) << "the run finished before the signal; lengthen it";
+  EXPECT_NE(slurp(fs::path(out) / "summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+  const hid_t f = H5Fopen((fs::path(out) / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0) << "run.h5 must be a valid HDF5 file after the interruption";
+  if (f >= 0) H5Fclose(f);
+  auto sh = [&](const std::string& args) {
+    const int s = std::system((augur + " " + args + " --quiet >/dev/null 2>&1").c_str());
+    return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  };
+  ASSERT_EQ(sh("run --resume " + out), 0);
+  ASSERT_EQ(sh("run " + (d / "case.yaml").string() + " --out " + whole), 0);
+  EXPECT_EQ(hash_of(slurp(fs::path(out) / "summary.json")), hash_of(slurp(fs::path(whole) / "summary.json")));
+  EXPECT_EQ(slurp(fs::path(out) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
 }
 
 }  // namespace

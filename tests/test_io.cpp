@@ -1,6 +1,8 @@
 // Run output: HDF5 layout and values, XDMF sidecar, CSV, resume truncation, JSON.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -247,6 +249,9 @@ TEST(RunOutput, WritesSnapshotsAndSeries) {
     EXPECT_EQ(read<double>(f, g + "/radius_m", H5T_NATIVE_DOUBLE), s.r);
     EXPECT_EQ(read<std::int64_t>(f, g + "/id", H5T_NATIVE_INT64), s.id);
     EXPECT_EQ(read<std::int32_t>(f, g + "/material", H5T_NATIVE_INT32), s.mat);
+    std::vector<std::int32_t> vertex(n);
+    for (std::size_t i = 0; i < n; ++i) vertex[i] = static_cast<std::int32_t>(i);
+    EXPECT_EQ(read<std::int32_t>(f, g + "/vertex_index", H5T_NATIVE_INT32), vertex);
     for (std::size_t i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a) {
         EXPECT_EQ(x[3 * i + a], s.x[i][a]);
@@ -333,9 +338,23 @@ TEST(RunOutput, ResumeTruncatesToCheckpoint) {
     auto out = RunOutput::create(a, info, columns());
     for (int k = 0; k < 10; ++k) emit(out, k);
   }
-  {
+  // runs on past the checkpoint, then dies without closing (rows 8, 9 still buffered)
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
     auto out = RunOutput::create(b, info, columns(), {.flush_rows = 3});
-    for (int k = 0; k < 10; ++k) emit(out, k);  // runs on past the checkpoint, then "crashes"
+    for (int k = 0; k < 10; ++k) emit(out, k);
+    _exit(out.rows() == 10 ? 0 : 1);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  {  // what the crash left: rows 0-7 (flushed with the snapshot at row 7), both snapshots
+    hid_t f = H5Fopen((b / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_EQ(read<double>(f, "/series/step", H5T_NATIVE_DOUBLE).size(), 8u);
+    EXPECT_GT(H5Lexists(f, "/particles/000001", H5P_DEFAULT), 0);
+    H5Fclose(f);
   }
   {
     auto out = RunOutput::reopen(b, 40);
@@ -349,6 +368,24 @@ TEST(RunOutput, ResumeTruncatesToCheckpoint) {
   const std::string da = dump(a / "run.h5"), db = dump(b / "run.h5");
   EXPECT_NE(da.find("particles/000001/radius_m dataset"), std::string::npos);
   EXPECT_EQ(da, db);
+}
+
+TEST(RunOutput, EmptyAndCompressedSnapshots) {
+  const fs::path dir = fresh_dir("deflate");
+  {
+    auto out = RunOutput::create(dir, {}, columns(), {.deflate = 4});
+    out.write_snapshot(Snap{}.view(0, 0));  // no particles yet
+    out.write_snapshot(snap(3).view(1, 10));
+  }
+  hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_TRUE(read<double>(f, "/particles/000000/radius_m", H5T_NATIVE_DOUBLE).empty());
+  EXPECT_EQ(read<double>(f, "/particles/000001/radius_m", H5T_NATIVE_DOUBLE), snap(3).r);
+  H5Fclose(f);
+  std::vector<XmlElement> el;
+  ASSERT_TRUE(parse_xml(slurp(dir / "run.xmf"), el));
+  int grids = 0;
+  for (const auto& e : el) grids += e.name == "Grid" && e.attrs.at("GridType") == "Uniform";
+  EXPECT_EQ(grids, 1);  // the empty snapshot is left out of the sidecar
 }
 
 TEST(RunOutput, SnapshotFromState) {
@@ -379,6 +416,9 @@ TEST(RunOutput, RejectsBadInput) {
   EXPECT_THROW(RunOutput::create(dir, {}, {{"step", "1"}, {"step", "1"}}), std::invalid_argument);
   auto out = RunOutput::create(dir, {}, {{"step", "1"}, {"x_m", "m"}});
   EXPECT_THROW(out.append_row({1.0}), std::invalid_argument);
+  out.append_row({5, 0});
+  EXPECT_THROW(out.append_row({4, 0}), std::invalid_argument);  // step went back
+  EXPECT_EQ(out.rows(), 1);
   EXPECT_EQ(out.column("x_m"), 1u);
   EXPECT_THROW(out.column("y"), std::out_of_range);
 }

@@ -39,20 +39,18 @@ struct ContactForce {
 // The rescale factor is 1/sqrt(1 - eps), eps = (h.n)^2/|h|^2.  The contact
 // normal turns little in one step (eps ~ 1e-9), so the series
 // 1 + eps/2 + 3 eps^2/8 is used for eps < 1e-6, where the dropped terms
-// (< 5/16 eps^3) are below the rounding of a double: the same result without
-// a square root and a division on the critical path.
+// (< 5/16 eps^3) are below the rounding of a double.  Written without
+// branches (both candidates computed, one selected) so that the force loop
+// vectorises; h = 0 stays 0.
 inline void rotate_into_tangent_plane(Vec3& h, const Vec3& n) {
   const double h2 = norm2(h);
-  if (h2 == 0.0) return;
   const double hn = dot(h, n);
-  h -= hn * n;
-  const double eps = hn * hn / h2;
-  if (eps < 1e-6) {
-    h *= 1.0 + eps * (0.5 + 0.375 * eps);
-    return;
-  }
-  const double p2 = norm2(h);
-  if (p2 > 0.0) h *= std::sqrt(h2 / p2);
+  const Vec3 p = h - hn * n;
+  const double p2 = norm2(p);
+  const double eps = hn * hn / (h2 > 0.0 ? h2 : 1.0);
+  const double exact = p2 > 0.0 ? std::sqrt(h2 / (p2 > 0.0 ? p2 : 1.0)) : 1.0;
+  const double s = eps < 1e-6 ? 1.0 + eps * (0.5 + 0.375 * eps) : exact;
+  h = s * p;
 }
 
 }  // namespace augur::dem

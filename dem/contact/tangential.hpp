@@ -33,11 +33,12 @@ struct MindlinTangential {
     xi += dt * v_t;
     Vec3 f_t = -s_t * xi - c_t * v_t;
     const double limit = c.mu * (f_n_elastic > 0.0 ? f_n_elastic : 0.0);
+    // at the limit (selects, not branches, so that the force loop vectorises)
     const double ft2 = norm2(f_t);
-    if (ft2 > limit * limit) {
-      f_t *= limit / std::sqrt(ft2);
-      xi = (s_t > 0.0 ? -1.0 / s_t : 0.0) * f_t;
-    }
+    const bool slip = ft2 > limit * limit;
+    f_t *= slip ? limit / std::sqrt(ft2 > 0.0 ? ft2 : 1.0) : 1.0;
+    const Vec3 reset = (s_t > 0.0 ? -1.0 / (s_t > 0.0 ? s_t : 1.0) : 0.0) * f_t;
+    xi = {slip ? reset.x : xi.x, slip ? reset.y : xi.y, slip ? reset.z : xi.z};
     return f_t;
   }
   static double energy(double s_t, const Vec3& xi) { return 0.5 * s_t * norm2(xi); }

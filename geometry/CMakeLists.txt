@@ -1,0 +1,24 @@
+# augur_geometry: parametric screws and housings, mesh writers, CAD import
+# (assimp for mesh formats, OpenCASCADE for STEP and IGES), mesh inspection,
+# and the `augur mesh` command.
+find_package(OpenCASCADE REQUIRED CONFIG)
+add_library(augur_geometry
+  mesh_builder.cpp
+  screw.cpp
+  housing.cpp
+  mesh_io.cpp
+  cad_occt.cpp
+  inspect.cpp
+  mesh_command.cpp)
+target_include_directories(augur_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+# OpenCASCADE headers are third-party: include them as system headers so the
+# project warnings stay on for our own code only
+target_include_directories(augur_geometry SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(augur_geometry PUBLIC augur_dem PRIVATE augur_options Eigen3::Eigen
+  TKSTEP TKIGES TKXSBase TKMesh TKBRep TKTopAlgo TKG3d TKMath TKernel)
+
+# builds assets/screw_sample.step (a swept-flight screw solid) with OpenCASCADE
+add_executable(make_step_sample make_step_sample.cpp)
+target_include_directories(make_step_sample SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(make_step_sample PRIVATE augur_geometry augur_options
+  TKSTEP TKXSBase TKBO TKOffset TKPrim TKTopAlgo TKBRep TKGeomAlgo TKG2d TKG3d TKGeomBase TKMath TKernel)

@@ -1,0 +1,97 @@
+// Packing: monodisperse frictional spheres (mu = 0.5, e = 0.5) poured into a
+// closed box under gravity settle at a solid fraction of 0.57-0.64 in the
+// interior (random loose ~0.56-0.60 to random close 0.64 packing, for
+// frictional spheres poured from rest typically 0.58-0.62).
+//
+// 3000 spheres d = 2 mm, soft (E = 5 MPa: the Hertz contact time at 0.5 m/s is
+// 0.3 ms, dt = 1e-5 s), in a 24 x 24 mm box, released from a loose lattice
+// 1.2 d apart, 0.5 s of settling.  The bed (20 d deep) loads the bottom
+// contacts with ~20 m g, a Hertz overlap of ~1 % of R on average (the largest,
+// in force chains, ~3 %): the compression adds ~1 % to the measured solid
+// fraction, well inside the band.  Measured on a 60^3 point grid in the
+// interior box 2 d clear of the side walls and floor and 3 d below the
+// highest sphere centre.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "verification_helpers.hpp"
+
+using namespace augur;
+using namespace augur::dem;
+using namespace augur::dem::testing;
+
+TEST(Packing, PouredFrictionalSpheresSolidFraction) {
+  const double d = 2e-3, R = 0.5 * d, W = 12 * d;
+  Model m;
+  Interaction in;
+  in.friction = 0.5;
+  in.restitution = 0.5;
+  m.materials.add(Material{"glass", 5e6, 0.3, 2500}, in);
+  m.materials.set_all_interactions(in);
+  m.gravity_m_s2 = {0, 0, -9.81};
+  m.dt_s = 1e-5;
+  m.max_radius_m = R;
+  const double H = 40 * d;
+  m.domain.lo = {-d, -d, -d};
+  m.domain.hi = {W + d, W + d, H + d};
+  m.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}, 0));
+  m.walls.push_back(Wall::plane("lid", {0, 0, H}, {0, 0, -1}, 0));
+  m.walls.push_back(Wall::plane("x0", {0, 0, 0}, {1, 0, 0}, 0));
+  m.walls.push_back(Wall::plane("x1", {W, 0, 0}, {-1, 0, 0}, 0));
+  m.walls.push_back(Wall::plane("y0", {0, 0, 0}, {0, 1, 0}, 0));
+  m.walls.push_back(Wall::plane("y1", {0, W, 0}, {0, -1, 0}, 0));
+  Simulation s(m, 3);
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double h = 1.2 * d;
+  const int nx = 10, layers = 30;
+  for (int k = 0; k < layers; ++k)
+    for (int j = 0; j < nx; ++j)
+      for (int i = 0; i < nx; ++i)
+        s.add_particle(0, R, {0.6 * d + i * h + 0.05 * d * u(rng), 0.6 * d + j * h + 0.05 * d * u(rng), d + k * h},
+                       {0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng)});
+  const std::size_t n = s.state().particles.size();
+  ASSERT_EQ(n, 3000u);
+  s.run(50000);  // 0.5 s
+  const auto& P = s.state().particles;
+  ASSERT_EQ(P.size(), n);  // none escaped
+  double vmax = 0, ztop = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    vmax = std::max(vmax, norm(P.v[i]));
+    ztop = std::max(ztop, P.x[i].z);
+  }
+  // settled: nothing moves faster than 1 cm/s (free-fall speed from the start height is ~1 m/s)
+  EXPECT_LT(vmax, 0.01);
+  // interior box
+  const Vec3 lo{2 * d, 2 * d, 2 * d}, hi{W - 2 * d, W - 2 * d, ztop - 3 * d};
+  ASSERT_GT(hi.z - lo.z, 6 * d) << "bed too shallow: top centre at " << ztop;
+  const int g = 60;
+  std::vector<std::uint8_t> inside(static_cast<std::size_t>(g) * g * g, 0);
+  const Vec3 step{(hi.x - lo.x) / g, (hi.y - lo.y) / g, (hi.z - lo.z) / g};
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec3 c = P.x[p];
+    const double r = P.radius[p];
+    int i0[3], i1[3];
+    for (int a = 0; a < 3; ++a) {
+      i0[a] = std::max(0, static_cast<int>(std::floor((c[a] - r - lo[a]) / step[a] - 0.5)));
+      i1[a] = std::min(g - 1, static_cast<int>(std::ceil((c[a] + r - lo[a]) / step[a] - 0.5)));
+    }
+    for (int k = i0[2]; k <= i1[2]; ++k)
+      for (int j = i0[1]; j <= i1[1]; ++j)
+        for (int i = i0[0]; i <= i1[0]; ++i) {
+          const Vec3 q{lo.x + (i + 0.5) * step.x, lo.y + (j + 0.5) * step.y, lo.z + (k + 0.5) * step.z};
+          if (norm2(q - c) < r * r) inside[static_cast<std::size_t>((k * g + j) * g + i)] = 1;
+        }
+  }
+  double count = 0;
+  for (auto b : inside) count += b;
+  const double phi = count / static_cast<double>(inside.size());
+  std::printf("packing: %zu spheres, bed top centre %.1f d, interior %.1f d high, solid fraction %.4f, v_max %.2e m/s, max overlap %.4f R\n",
+              n, ztop / d, (hi.z - lo.z) / d, phi, vmax, s.report().max_overlap_ratio);
+  EXPECT_GT(phi, 0.57);
+  EXPECT_LT(phi, 0.64);
+}
