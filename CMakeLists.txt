@@ -33,6 +33,7 @@ target_compile_options(augur_options INTERFACE
 
 add_subdirectory(dem)
 add_subdirectory(io)
+add_subdirectory(geometry)
 add_subdirectory(bench)
 add_subdirectory(app)
 if(AUGUR_BUILD_TESTS)

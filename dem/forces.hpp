@@ -240,6 +240,7 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
     std::int64_t pair_contacts = 0;
     double max_overlap_ratio = 0;
     PairBatch batch;
+    int nb = 0;  // pairs in the batch (a local: the stores into the batch cannot alias it)
     // the batch's contacts: evaluated, then added to both particles, history stored back
     auto flush = [&] {
       if (single_material) evaluate_pairs<Law, true>(batch, pc0, dt);
@@ -277,13 +278,13 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
         const double rj = radius[j];
         const double rsum = ri + rj;
         const double r2 = norm2(d);
-        if (r2 >= rsum * rsum) {
+        if (r2 >= rsum * rsum) {  // apart: the pair loses its history
           if constexpr (Law::kTangentialHistory) hist_xi[k] = {};
           if constexpr (Law::kRollingHistory) hist_roll[k] = {};
           continue;
         }
         // touching: into the batch
-        const int c = batch.n++;
+        const int c = nb++;
         batch.i[c] = static_cast<std::uint32_t>(i);
         batch.j[c] = static_cast<std::uint32_t>(j);
         batch.k[c] = k;
@@ -298,10 +299,15 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
         if constexpr (Law::kTangentialHistory) batch.xi[c] = hist_xi[k];
         if constexpr (Law::kRollingHistory) batch.m_roll[c] = hist_roll[k];
         if (!single_material) batch.pc[c] = &model.materials.pair(mati, material[j]);
-        if (batch.n == PairBatch::kSize) flush();
+        if (nb == PairBatch::kSize) {
+          batch.n = nb;
+          flush();
+          nb = 0;
+        }
       }
       wall_forces<Law>(model, st, ws, th, static_cast<std::size_t>(i));
     }
+    batch.n = nb;
     flush();
     th.pair_contacts += pair_contacts;
     th.max_overlap_ratio = std::max(th.max_overlap_ratio, max_overlap_ratio);
@@ -315,6 +321,19 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
           f[i] += tu.f[static_cast<std::size_t>(i - tu.lo)];
           tq[i] += tu.t[static_cast<std::size_t>(i - tu.lo)];
         }
+      }
+    }
+    // the closing half kick of the step (Simulation::kick), fused: v += h (F/m + g), w += h T/I
+    if (ws.kick_half_dt > 0) {
+      const double hk = ws.kick_half_dt;
+      const Vec3 g = model.gravity_m_s2;
+      Vec3* const vv = P.v.data();
+      Vec3* const ww = P.omega.data();
+      const double* const inv_mass = P.inv_mass.data();
+      const double* const inv_inertia = P.inv_inertia.data();
+      for (std::int64_t i = a; i < b; ++i) {
+        vv[i] += hk * (inv_mass[i] * f[i] + g);
+        ww[i] += (hk * inv_inertia[i]) * tq[i];
       }
     }
   }

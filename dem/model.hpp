@@ -119,6 +119,7 @@ struct Workspace {
   PairList old_pairs;
   WallList old_walls;
   std::array<Vec3, 27> image_shift{};  // periodic shift of each image code (m)
+  double kick_half_dt = 0;  // > 0: the force kernel also applies the closing half kick (s), one parallel region less
 };
 
 }  // namespace augur::dem

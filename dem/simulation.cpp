@@ -96,21 +96,20 @@ std::size_t Simulation::add_particle(int material, double radius_m, const Vec3& 
   return i;
 }
 
+// The forces of the current configuration, which the last step (if any) has
+// already evaluated and whose contact history it has already advanced: the
+// kernel runs with dt = 0, so the tangential and rolling springs are not
+// incremented a second time (xi += v_t dt, M_k -= k_r w dt).  With dt it
+// would add one extra increment per call: after every add_particle / fill /
+// restore between steps, changing sticking contacts' forces (a stick-regime
+// oblique impact's spin changed by 3 % with a particle added every 7 steps).
 void Simulation::refresh_forces() {
   rebuild_lists();
+  const double dt = model_.dt_s;
+  model_.dt_s = 0.0;
   forces_(model_, state_, ws_, report_);
+  model_.dt_s = dt;
   report_.rebuilt = true;
-}
-
-void Simulation::kick(double h) {
-  Particles& P = state_.particles;
-  const Vec3 g = model_.gravity_m_s2;
-  const std::int64_t n = static_cast<std::int64_t>(P.size());
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    P.v[i] += h * (P.inv_mass[i] * P.f[i] + g);
-    P.omega[i] += (h * P.inv_inertia[i]) * P.torque[i];
-  }
 }
 
 double Simulation::drift(int& leaving) {
@@ -201,8 +200,9 @@ void Simulation::step() {
     report_.rebuilt = true;
   }
   // 6. forces at t + dt, 7. second half kick
+  ws_.kick_half_dt = 0.5 * dt;  // the kernel kicks each thread's particles once their forces are summed
   forces_(model_, state_, ws_, report_);
-  kick(0.5 * dt);
+  ws_.kick_half_dt = 0;
 }
 
 double Simulation::particle_mass_kg() const {

@@ -8,7 +8,7 @@
 //   5. neighbour and wall-candidate lists rebuilt if a particle moved more than
 //      half the skin, a wall moved far enough, or particles came or went
 //   6. contact forces at t + dt (one compiled kernel for the chosen law)
-//   7. half kick:             v += dt/2 (F/m + g),  w += dt/2 T/I
+//   7. half kick:             v += dt/2 (F/m + g),  w += dt/2 T/I  (fused into the force kernel)
 #pragma once
 
 #include <cstdint>
@@ -72,7 +72,6 @@ class Simulation {
 
  private:
   void validate() const;
-  void kick(double half_dt);
   // returns max displacement since the last list build; `leaving` counts the
   // particles now outside the domain or inside an outlet (the sinks' scan, fused)
   double drift(int& leaving);

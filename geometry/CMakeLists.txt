@@ -2,6 +2,24 @@
 # (assimp for mesh formats, OpenCASCADE for STEP and IGES), mesh inspection,
 # and the `augur mesh` command.
 find_package(OpenCASCADE REQUIRED CONFIG)
+# Debian's OpenCASCADE targets name /usr/lib/.../libtbb.so, which only the
+# optional libtbb-dev provides; the toolkits already load libtbb.so.12 by
+# themselves, so drop link entries whose file is missing.
+foreach(tk IN LISTS OpenCASCADE_LIBRARIES)
+  if(TARGET ${tk})
+    get_target_property(deps ${tk} INTERFACE_LINK_LIBRARIES)
+    if(deps)
+      set(kept)
+      foreach(d IN LISTS deps)
+        if(IS_ABSOLUTE "${d}" AND NOT EXISTS "${d}")
+          continue()
+        endif()
+        list(APPEND kept "${d}")
+      endforeach()
+      set_target_properties(${tk} PROPERTIES INTERFACE_LINK_LIBRARIES "${kept}")
+    endif()
+  endif()
+endforeach()
 add_library(augur_geometry
   mesh_builder.cpp
   screw.cpp

@@ -59,19 +59,12 @@ void MeshBuilder::fill_convex_loop(const std::vector<int>& loop, const Vec3& cen
   std::vector<int> outer = loop;
   std::vector<double> uo(n0);
   for (std::size_t k = 0; k < n0; ++k) uo[k] = param(pts[k]);
-  // rotate so the parameter ascends from the smallest value
-  auto sort_loop = [](std::vector<int>& ids, std::vector<double>& u) {
-    const std::size_t k0 = static_cast<std::size_t>(std::min_element(u.begin(), u.end()) - u.begin());
-    std::rotate(ids.begin(), ids.begin() + static_cast<long>(k0), ids.end());
-    std::rotate(u.begin(), u.begin() + static_cast<long>(k0), u.end());
-  };
+  // order so the parameter ascends from its smallest value
+  auto sort_loop = [](std::vector<int>& ids, std::vector<double>& u) { ascending_loop(ids, u); };
   sort_loop(outer, uo);
   for (int q = 1; q < rings; ++q) {
     const double f = 1.0 - static_cast<double>(q) / rings;
     const std::size_t nq = std::max<std::size_t>(6, static_cast<std::size_t>(std::ceil(f * perim / target_edge)));
-    if (nq >= outer.size() && q > 1) {
-      // keep the count falling
-    }
     const std::size_t cnt = std::min(nq, outer.size());
     std::vector<int> ring(cnt);
     std::vector<double> ur(cnt);
@@ -87,6 +80,23 @@ void MeshBuilder::fill_convex_loop(const std::vector<int>& loop, const Vec3& cen
   }
   const int c = add(center);
   for (std::size_t k = 0; k < outer.size(); ++k) tri(outer[k], outer[(k + 1) % outer.size()], c, normal);
+}
+
+void ascending_loop(std::vector<int>& ids, std::vector<double>& u) {
+  int pos = 0;
+  for (std::size_t e = 0; e < u.size(); ++e) {
+    double du = u[(e + 1) % u.size()] - u[e];
+    if (du > 0.5) du -= 1;
+    if (du < -0.5) du += 1;
+    pos += du > 0 ? 1 : -1;
+  }
+  if (pos < 0) {
+    std::reverse(ids.begin(), ids.end());
+    std::reverse(u.begin(), u.end());
+  }
+  const std::size_t k0 = static_cast<std::size_t>(std::min_element(u.begin(), u.end()) - u.begin());
+  std::rotate(ids.begin(), ids.begin() + static_cast<long>(k0), ids.end());
+  std::rotate(u.begin(), u.begin() + static_cast<long>(k0), u.end());
 }
 
 void frame_from_axis(const Vec3& e3, Vec3& e1, Vec3& e2) {

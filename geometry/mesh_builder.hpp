@@ -68,6 +68,10 @@ struct MeshBuilder {
   dem::TriMesh finish() { return dem::TriMesh(std::move(v), std::move(t)); }
 };
 
+// reverses a closed loop if its parameter u (in [0, 1), wrapping) descends, then
+// rotates it to start at the smallest u
+void ascending_loop(std::vector<int>& ids, std::vector<double>& u);
+
 // orthonormal e1, e2 with e1 x e2 = e3
 void frame_from_axis(const Vec3& e3, Vec3& e1, Vec3& e2);
 

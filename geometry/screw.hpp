@@ -56,11 +56,11 @@ struct HousingParams {
   double wall_thickness_m = 0.003;
   double trough_height_m = -1;           // trough: axis to inner cover (< 0: inner radius)
   // inlet: opening in the top at the inlet end; outlet: opening in the bottom at the far end
-  double inlet_start_m = -1;             // axial start of the inlet (< 0: one clearance from the end plate)
+  double inlet_start_m = -1;             // axial start of the inlet (< 0: a quarter screw diameter)
   double inlet_length_m = -1;            // (< 0: one screw diameter)
-  double inlet_width_m = -1;             // across the axis (< 0: 0.8 of the inner width)
-  double outlet_length_m = -1;           // ends one clearance before the far plate (< 0: one screw diameter)
-  double outlet_width_m = -1;
+  double inlet_width_m = -1;             // across the axis (< 0: 0.7 of the inner width)
+  double outlet_length_m = -1;           // ends a quarter diameter before the far plate (< 0: one screw diameter)
+  double outlet_width_m = -1;            // (< 0: 0.7 of the inner width)
   double hopper_height_m = 0;            // > 0: rectangular hopper above the inlet (trough only)
   Vec3 axis_point_m{0, 0, 0};            // where the screw's inlet end is
   Vec3 axis{0, 0, 1};
@@ -72,7 +72,7 @@ void validate(const HousingParams& p);
 dem::TriMesh make_housing(const HousingParams& p);
 
 // Reads parameters from a key -> value map (scenario loader, CLI): keys are the
-// member names above without the unit suffix checks relaxed, e.g.
+// member names above, e.g.
 // outer_diameter_m, pitch_m, pitch_schedule ("z:p,z:p"), starts, hand (right|left),
 // axis_point_m ("x,y,z"), axis ("x,y,z").  Throws std::invalid_argument naming the key.
 ScrewParams screw_params_from_map(const std::map<std::string, std::string>& kv);

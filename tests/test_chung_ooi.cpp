@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <cstdio>
 #include <numbers>
 #include <string>
@@ -194,6 +195,19 @@ TEST(ChungOoi, Test4_ObliqueImpactVaryingAngle) {
     const double et = r.v.x / v0.x;
     std::printf("test 4 digitised %5.2f deg: e_t %.4f vs %.4f\n", deg, et, dig_et.num(row, "tangential_COR_et"));
     EXPECT_NEAR(et, dig_et.num(row, "tangential_COR_et"), 0.03) << deg;
+  }
+  // contact-patch rebound angle: +/-3 % of its 90 deg full scale (2.7 deg)
+  const Csv dig_rb = read_reference_csv("chung_ooi_test4_rebound_angle_vs_angle_digitized_kratos.csv");
+  for (std::size_t row = 0; row < dig_rb.rows.size(); ++row) {
+    if (dig_rb.str(row, "series").find("DEM") == std::string::npos) continue;
+    const double deg = dig_rb.num(row, "incident_angle_deg");
+    const double th = deg * kPi / 180;
+    const Vec3 v0{V * std::sin(th), 0, -V * std::cos(th)};
+    const ImpactResult r = sphere_plane_impact(setup_of(d), v0);
+    const double rebound = std::atan(patch_vx(r, R) / r.v.z) * 180 / kPi;
+    std::printf("test 4 digitised %5.2f deg: rebound %.3f vs %.3f deg\n", deg, rebound,
+                dig_rb.num(row, "contact_patch_rebound_angle_deg"));
+    EXPECT_NEAR(rebound, dig_rb.num(row, "contact_patch_rebound_angle_deg"), 2.7) << deg;
   }
   for (std::size_t row = 0; row < dig_w.rows.size(); ++row) {
     const double deg = dig_w.num(row, "incident_angle_deg");
@@ -438,4 +452,118 @@ TEST(ChungOoi, Test8_TwoDifferentSpheresVaryingSpin) {
       EXPECT_NEAR(beta, y, 0.08) << chi;
     }
   }
+}
+
+// Contact history must not depend on list bookkeeping.  The stick-regime
+// oblique impact of two spheres (chi ~ 3, e = 1: the result depends on the
+// whole tangential spring history, and without a dashpot a refresh at the
+// same positions must reproduce the forces exactly) is repeated
+//   (a) with a far-away particle added every 7 steps (a list rebuild and a
+//       force refresh between steps each time; this caught refresh_forces()
+//       advancing the springs a second time: spins off by 3 %): 1e-12;
+//   (b) with both spheres moving at 830 m/s (Galilean invariance): natural
+//       rebuilds while the pair crosses grid cells, which reorders the pair
+//       (the stored spring changes sign with the row owner); round-off of
+//       the large coordinates remains: 1e-9.
+// And the sphere-plane version of (a), for wall-contact history: 1e-12.
+TEST(ChungOoi, ContactHistorySurvivesListRebuilds) {
+  const Definition d = definition(6, "aluminium alloy");
+  const double R = d.radius, vn = 0.2;
+  auto pair_run = [&](double e, bool insert, const Vec3& W, int& order_flips) {
+    Model m;
+    Interaction in;
+    in.friction = d.mu;
+    in.restitution = e;
+    m.materials.add(d.mat, in);
+    m.materials.set_all_interactions(in);
+    m.gravity_m_s2 = {0, 0, 0};
+    m.max_radius_m = R;
+    m.domain.lo = {-10, -10, -10};
+    m.domain.hi = {10, 10, 10};
+    const double mass = sphere_mass(d.mat.density_kg_m3, R);
+    m.dt_s = hertz_impact(m.materials.pair(0, 0).E_star, R / 2, mass / 2, vn).t_c / 1000;
+    Simulation s(m, 1);
+    const Vec3 n{std::sqrt(0.5), -std::sqrt(0.5), 0};
+    const double gap = 3 * vn * m.dt_s;
+    s.add_particle(0, R, -(R + gap / 2) * n, 0.5 * vn * n + W, {0, 0, 3.0});
+    s.add_particle(0, R, (R + gap / 2) * n, -0.5 * vn * n + W, {0, 0, -1.0});
+    // far, fixed particles spread the cell grid so the pair can land in different cells
+    for (int k = 0; k < 200; ++k) s.add_particle(0, 0.01, {-3.0 + 0.03 * k, -3.0, -2.0});
+    s.add_particle(0, 0.01, {3, 3, 2});
+    bool touched = false, last = true;
+    order_flips = 0;
+    int added = 0;
+    for (int k = 0; k < 100000; ++k) {
+      if (insert && k % 7 == 0) {
+        s.add_particle(0, 0.01, {0.3 * (added % 2 ? 1 : -1), -0.5 - 0.0137 * added, 0.2});
+        ++added;
+      }
+      s.step();
+      const bool order = index_of(s, 0) < index_of(s, 1);
+      if (order != last) ++order_flips;
+      last = order;
+      if (s.report().pair_contacts > 0) {
+        touched = true;
+      } else if (touched) {
+        break;
+      }
+    }
+    const auto& P = s.state().particles;
+    const std::size_t a = index_of(s, 0);
+    return std::array<double, 4>{P.v[a].x - W.x, P.v[a].y - W.y, P.v[a].z - W.z, P.omega[a].z};
+  };
+  auto rel = [](const std::array<double, 4>& x, const std::array<double, 4>& y) {
+    // velocities scaled by vn, spin by vn / R
+    double worst = 0;
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(x[k] - y[k]) / 0.2);
+    return std::max(worst, std::fabs(x[3] - y[3]) / (0.2 / 0.1));
+  };
+  int flips = 0;
+  const auto ref1 = pair_run(1.0, false, {}, flips);
+  const auto ins = pair_run(1.0, true, {}, flips);
+  std::printf("history (a) pair, insertions: max rel diff %.2e\n", rel(ref1, ins));
+  EXPECT_LT(rel(ref1, ins), 1e-12);
+  const auto mov = pair_run(1.0, false, {700, 450, 0}, flips);
+  std::printf("history (b) pair, moving frame: max rel diff %.2e, row-owner flips %d\n", rel(ref1, mov), flips);
+  EXPECT_LT(rel(ref1, mov), 1e-9);
+  EXPECT_GE(flips, 2);  // the pair really was reordered during the contact
+  // sphere-plane (test 6 geometry, chi = 3) with insertions
+  auto wall_run = [&](bool insert) {
+    Model m;
+    Interaction in;
+    in.friction = d.mu;
+    in.restitution = 1.0;
+    m.materials.add(d.mat, in);
+    m.materials.add(rigid_material(), in);
+    m.materials.set_all_interactions(in);
+    m.gravity_m_s2 = {0, 0, 0};
+    m.max_radius_m = R;
+    m.domain.lo = {-10, -10, -10};
+    m.domain.hi = {10, 10, 10};
+    const double mass = sphere_mass(d.mat.density_kg_m3, R);
+    m.dt_s = hertz_impact(m.materials.pair(0, 1).E_star, R, mass, vn).t_c / 1000;
+    m.walls.push_back(Wall::plane("plane", {0, 0, 0}, {0, 0, 1}, 1));
+    Simulation s(m, 1);
+    const double vst = 3.5 * d.mu * 2.0 * vn / 3.0;
+    s.add_particle(0, R, {0, 0, R + 3 * vn * m.dt_s}, {0, 0, -vn}, {0, -vst / R, 0});
+    bool touched = false;
+    int added = 0;
+    for (int k = 0; k < 100000; ++k) {
+      if (insert && k % 7 == 0) {
+        s.add_particle(0, 0.01, {0.5 + 0.03 * (added % 50), 0.5 + 0.03 * (added / 50), 1.0});
+        ++added;
+      }
+      s.step();
+      if (s.report().wall_contacts > 0) {
+        touched = true;
+      } else if (touched) {
+        break;
+      }
+    }
+    const std::size_t a = index_of(s, 0);
+    return std::array<double, 4>{s.state().particles.v[a].x, 0, s.state().particles.v[a].z, s.state().particles.omega[a].y};
+  };
+  const auto w0 = wall_run(false), w1 = wall_run(true);
+  std::printf("history (a) wall, insertions: max rel diff %.2e\n", rel(w0, w1));
+  EXPECT_LT(rel(w0, w1), 1e-12);
 }

@@ -7,6 +7,7 @@
 //        stays at rest for tan(theta) < mu_r and rolls for tan(theta) > mu_r,
 //        then (the spring fully mobilised) accelerating at
 //        (5/7) g (sin(theta) - mu_r cos(theta)).
+//   belt (a translating plane wall) sets a sphere rolling at 2/7 of its speed.
 //
 // Setup: glass-like sphere R = 10 mm on a rigid plane wall, E = 1e8 Pa (soft:
 // the contact's vertical period is 3 ms, dt = 2e-5 s resolves it with ~150
