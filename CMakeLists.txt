@@ -33,6 +33,8 @@ target_compile_options(augur_options INTERFACE
 
 add_subdirectory(dem)
 add_subdirectory(io)
+add_subdirectory(machine)
+add_subdirectory(coupling)
 add_subdirectory(geometry)
 add_subdirectory(bench)
 add_subdirectory(app)

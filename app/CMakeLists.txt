@@ -5,4 +5,4 @@ target_link_libraries(augur_app PUBLIC augur_dem augur_io yaml-cpp PRIVATE augur
 
 add_executable(augur main.cpp)
 target_compile_definitions(augur PRIVATE AUGUR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(augur PRIVATE augur_app augur_bench augur_options)
+target_link_libraries(augur PRIVATE augur_app augur_bench augur_geometry augur_options)

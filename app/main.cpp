@@ -10,6 +10,7 @@
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "bench/bench.hpp"
+#include "geometry/mesh_command.hpp"
 
 namespace {
 
@@ -25,6 +26,7 @@ commands:
   run SCENARIO.yaml   run a scenario (augur run --help)
   bench settle        settle benchmark, Augur vs LAMMPS side by side (augur bench settle --help)
   check SCENARIO.yaml validate a scenario and print the derived time step, without running
+  mesh                generate screws and housings, inspect mesh and CAD files (augur mesh --help)
   version             print the version
 
 Exit codes: 0 success, 1 failed run, 2 bad input, 130 interrupted (a checkpoint was written).
@@ -185,6 +187,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(args);
     if (cmd == "check") return cmd_check(args);
     if (cmd == "bench") return cmd_bench(args);
+    if (cmd == "mesh") return augur::geometry::mesh_command(args);
     throw BadArgs{"unknown command '" + cmd + "' (see augur --help)"};
   } catch (const BadArgs& e) {
     std::fprintf(stderr, "augur: %s\n", e.msg.c_str());

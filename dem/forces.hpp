@@ -108,7 +108,18 @@ void wall_forces(const Model& model, State& st, Workspace& ws, Workspace::Thread
       th.accepted.resize(static_cast<std::size_t>(n));
     }
     const Vec3 c_B = wst.X_WB.to_body(c);
-    resolve_mesh_contacts(*w.mesh, c_B, R, &L.feature[k], n, th.cps.data(), th.accepted.data());
+    // periodic translations of the domain, mesh frame: seams of a mesh spanning the period
+    Vec3 shifts[26];
+    int nshifts = 0;
+    if (model.domain.any_periodic()) {
+      for (std::uint32_t img = 0; img < 27; ++img) {
+        const int s[3] = {static_cast<int>(img % 3) - 1, static_cast<int>(img / 3 % 3) - 1, static_cast<int>(img / 9) - 1};
+        bool ok = img != kNoImage;
+        for (int d = 0; d < 3; ++d) ok = ok && (s[d] == 0 || model.domain.periodic[static_cast<std::size_t>(d)]);
+        if (ok) shifts[nshifts++] = rotate_inv(wst.X_WB.q, ws.image_shift[img]);
+      }
+    }
+    resolve_mesh_contacts(*w.mesh, c_B, R, &L.feature[k], n, th.cps.data(), th.accepted.data(), shifts, nshifts);
     carry_patch_history(L, static_cast<std::size_t>(k), static_cast<std::size_t>(kend), th.accepted.data());
     for (int q = 0; q < n; ++q) {
       const std::size_t entry = static_cast<std::size_t>(k + q);

@@ -25,10 +25,20 @@ struct Grid {
   Vec3 cell;       // cell size per axis
   int n[3] = {1, 1, 1};
   bool periodic[3] = {false, false, false};
+  // axes from the fastest-varying to the slowest in the cell index: fewest
+  // cells first, so that in a flat bed the neighbours across its wide extent
+  // sit n_small x n_mid cells apart in memory, not n_x x n_y (caches at large N)
+  int ax[3] = {0, 1, 2};
+  int key(const int c[3]) const { return c[ax[0]] + n[ax[0]] * (c[ax[1]] + n[ax[1]] * c[ax[2]]); }
+  void coords(int k, int c[3]) const {
+    c[ax[0]] = k % n[ax[0]];
+    c[ax[1]] = k / n[ax[0]] % n[ax[1]];
+    c[ax[2]] = k / (n[ax[0]] * n[ax[1]]);
+  }
   int index(const Vec3& x) const {
     int c[3];
     for (int d = 0; d < 3; ++d) c[d] = std::clamp(static_cast<int>(std::floor((x[d] - lo[d]) / cell[d])), 0, n[d] - 1);
-    return c[0] + n[0] * (c[1] + n[1] * c[2]);
+    return key(c);
   }
 };
 
@@ -90,6 +100,7 @@ void Simulation::rebuild_lists() {
     if (cells <= std::max<std::size_t>(64, 4 * n)) break;
     h *= 1.25;  // sparse system: fewer, larger cells
   }
+  std::stable_sort(g.ax, g.ax + 3, [&](int p, int q) { return g.n[p] < g.n[q]; });
   const int ncell = g.n[0] * g.n[1] * g.n[2];
 
   // bin and reorder by cell (counting sort, stable)
@@ -136,7 +147,8 @@ void Simulation::rebuild_lists() {
     std::vector<int> tris;
     for (std::size_t i = a; i < b; ++i) {
       const int c = cell_of[i];
-      const int ci[3] = {c % g.n[0], c / g.n[0] % g.n[1], c / (g.n[0] * g.n[1])};
+      int ci[3];
+      g.coords(c, ci);
       const double ri = P.radius[i];
       const std::size_t row_start = my_j.size();
       for (int dz = -1; dz <= 1; ++dz)
@@ -155,7 +167,7 @@ void Simulation::rebuild_lists() {
               }
             }
             if (skip) continue;
-            const int nc = cc[0] + g.n[0] * (cc[1] + g.n[1] * cc[2]);
+            const int nc = g.key(cc);
             const std::uint32_t code = static_cast<std::uint32_t>((img[0] + 1) + 3 * (img[1] + 1) + 9 * (img[2] + 1));
             const Vec3 shift = ws_.image_shift[code];
             for (std::int32_t j = ws_.cell_start[nc]; j < ws_.cell_start[nc + 1]; ++j) {
@@ -199,6 +211,12 @@ void Simulation::rebuild_lists() {
           const WallState& wst = state_.walls[w];
           const std::uint32_t code = pack(static_cast<std::uint32_t>(w), images[q]);
           if (wall.kind != Wall::Kind::mesh) {
+            // An analytic wall is one unbounded surface, not a periodic array:
+            // along a periodic axis it is either invariant (a floor under a
+            // periodic box: every image sees the same contact, which would be
+            // counted once per image, doubling the force near the box faces)
+            // or not periodic at all.  Only the particle itself touches it.
+            if (images[q] != kNoImage) continue;
             const double gap = touch_analytic(wall, wst, ximg).gap;
             if (gap < wcut && gap > -wcut) {
               my_w.push_back(code);

@@ -1,6 +1,8 @@
 #include "dem/mesh_contact.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 namespace augur::dem {
 
@@ -30,10 +32,33 @@ bool shared_feature_is_minimum(const TriMesh& mesh, const std::int32_t* tris, in
   return true;
 }
 
+// lexicographically positive: the first non-zero component is > 0
+bool positive(const Vec3& s) { return s.x != 0 ? s.x > 0 : (s.y != 0 ? s.y > 0 : s.z > 0); }
+
+// false if a periodic copy of the mesh makes this edge/vertex contact at
+// (body-frame) point p not a contact of its own (see the header)
+bool seam_feature_is_minimum(const TriMesh& mesh, const Vec3& c_B, const ClosestPoint& cp, const Vec3* shifts,
+                             int nshifts) {
+  thread_local std::vector<int> near;
+  const double tol = 1e-9 * (norm(mesh.bounds_hi() - mesh.bounds_lo()) + std::sqrt(cp.dist2));
+  for (int s = 0; s < nshifts; ++s) {
+    const Vec3 q = cp.point + shifts[s];
+    near.clear();
+    mesh.triangles_near(q, tol, near);
+    for (const int t : near) {
+      const ClosestPoint o = closest_point_on_triangle(c_B + shifts[s], mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
+      if (o.feature == Feature::face) return false;       // a face across the seam is closer
+      if (norm2(o.point - q) > tol * tol) return false;   // the copy's nearest point is elsewhere
+      if (positive(shifts[s])) return false;              // the same seam point: the copy counts it
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 int resolve_mesh_contacts(const TriMesh& mesh, const Vec3& c_B, double radius, const std::int32_t* tris, int n,
-                          ClosestPoint* cps, std::uint8_t* accepted) {
+                          ClosestPoint* cps, std::uint8_t* accepted, const Vec3* shifts, int nshifts) {
   const double r2 = radius * radius;
   for (int k = 0; k < n; ++k) {
     const int t = tris[k];
@@ -55,6 +80,7 @@ int resolve_mesh_contacts(const TriMesh& mesh, const Vec3& c_B, double radius, c
       const auto [b, end] = mesh.vertex_triangles(v);
       ok = shared_feature_is_minimum(mesh, tris, n, cps, b, end, t, Feature::vertex, v);
     }
+    if (ok && nshifts > 0 && cp.feature != Feature::face) ok = seam_feature_is_minimum(mesh, c_B, cp, shifts, nshifts);
     if (ok) {
       accepted[k] = 1;
       ++count;

@@ -24,7 +24,17 @@ namespace augur::dem {
 
 // tris: candidate triangles, ascending; c_B: sphere centre in the mesh frame.
 // Fills cps[k] for every candidate and sets accepted[k]; returns the count accepted.
+//
+// Periodic domains: `shifts` are the periodic translations (mesh frame) under
+// which the mesh repeats.  A mesh spanning the period (a chute floor) meets
+// its copy along seams: its open border edges are interior edges of the
+// periodic surface.  An edge or vertex contact is then also checked against
+// the triangles of the copies that share its point: rejected if one of them
+// is closer (a face beyond the seam) and, where the copy's closest point is
+// the same seam feature, counted once (by the copy at the largest shift).
+// Without this a sphere on the seam gets a contact from itself and one from
+// its periodic image: up to twice the normal force.
 int resolve_mesh_contacts(const TriMesh& mesh, const Vec3& c_B, double radius, const std::int32_t* tris, int n,
-                          ClosestPoint* cps, std::uint8_t* accepted);
+                          ClosestPoint* cps, std::uint8_t* accepted, const Vec3* shifts = nullptr, int nshifts = 0);
 
 }  // namespace augur::dem

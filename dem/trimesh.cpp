@@ -207,7 +207,8 @@ TriMesh load_mesh(const std::string& path, double unit_scale) {
   if (!std::filesystem::exists(path)) throw std::runtime_error("mesh file '" + path + "' does not exist");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
+                aiProcess_DropNormals);  // STL normals would keep vertices apart
   if (!scene || !scene->mRootNode || scene->mNumMeshes == 0)
     throw std::runtime_error("cannot read mesh file '" + path + "': " + importer.GetErrorString());
   std::vector<Vec3> verts;

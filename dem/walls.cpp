@@ -59,6 +59,14 @@ WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c) {
   return t;
 }
 
+void set_rotation(WallState& s, const Vec3& axis_point, const Vec3& axis, double angle_rad, double omega_rad_s) {
+  s.angle_rad = angle_rad;
+  s.X_WB.q = Quat::from_axis_angle(axis, angle_rad);
+  s.X_WB.p = axis_point - rotate(s.X_WB.q, axis_point);
+  s.w_WB = omega_rad_s * axis;
+  s.v_WBo = cross(s.w_WB, s.X_WB.p - axis_point);
+}
+
 void prescribe_motion(const Wall& w, WallState& s, double t) {
   const WallMotion& m = w.motion;
   const double tau = std::max(0.0, t - m.start_s);
@@ -66,14 +74,9 @@ void prescribe_motion(const Wall& w, WallState& s, double t) {
     case WallMotion::Kind::fixed:
     case WallMotion::Kind::external:
       return;
-    case WallMotion::Kind::rotate: {
-      s.angle_rad = m.omega_rad_s * tau;
-      s.X_WB.q = Quat::from_axis_angle(m.axis, s.angle_rad);
-      s.X_WB.p = m.axis_point_m - rotate(s.X_WB.q, m.axis_point_m);
-      s.w_WB = t >= m.start_s ? m.omega_rad_s * m.axis : Vec3{};
-      s.v_WBo = cross(s.w_WB, s.X_WB.p - m.axis_point_m);
+    case WallMotion::Kind::rotate:
+      set_rotation(s, m.axis_point_m, m.axis, m.omega_rad_s * tau, t >= m.start_s ? m.omega_rad_s : 0.0);
       return;
-    }
     case WallMotion::Kind::translate:
       s.X_WB.p = tau * m.velocity_m_s;
       s.v_WBo = t >= m.start_s ? m.velocity_m_s : Vec3{};

@@ -115,6 +115,9 @@ struct WallTouch {
 // Analytic walls: nearest surface point to a world point c (planes and cylinders).
 WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c);
 
+// Pose and twist of a rotation by angle_rad about the axis through axis_point
+// (unit axis), turning at omega_rad_s (prescribed motion and coupled shafts).
+void set_rotation(WallState& s, const Vec3& axis_point, const Vec3& axis, double angle_rad, double omega_rad_s);
 // Sets the pose and twist of a wall with prescribed motion at time t.
 void prescribe_motion(const Wall& w, WallState& s, double t);
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <numeric>
 
@@ -88,6 +89,61 @@ double fit_cylinder(const std::vector<Vec3>& pts, Vec3& p, Vec3& d, double& R) {
     if (step.head<2>().norm() < 1e-12 && step.segment<3>(2).norm() < 1e-12 * R) break;
   }
   return rms;
+}
+
+// Best-fitting helical motion (Pottmann & Randrup 1998, "Rotational and helical
+// surface approximation for reverse engineering"): the velocity field
+// v(x) = a x x + abar of a helical motion is tangent to a helical surface, so
+// minimise sum_i w_i (n_i . v(x_i))^2 over |a| = 1.  Cylinders, helicoids and
+// surfaces of revolution all fit; caps and radial end faces do not, and are
+// down-weighted by iterative reweighting.  Returns the axis point, direction.
+bool helical_fit(const dem::TriMesh& m, const Vec3& origin, double size, Vec3& p_out, Vec3& d_out) {
+  const std::size_t nt = m.num_triangles();
+  std::vector<Eigen::Matrix<double, 6, 1>> rows(nt);
+  std::vector<double> area(nt), w(nt, 1.0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Vec3 a = m.vertex(static_cast<int>(t), 0), b = m.vertex(static_cast<int>(t), 1),
+               c = m.vertex(static_cast<int>(t), 2);
+    const Vec3 nn = cross(b - a, c - a);
+    const double l = norm(nn);
+    area[t] = 0.5 * l;
+    if (!(l > 0)) continue;
+    const Vec3 n = (1 / l) * nn;
+    const Vec3 x = (1.0 / (3 * size)) * (a + b + c - 3.0 * origin);
+    const Vec3 xn = cross(x, n);
+    rows[t] << xn.x, xn.y, xn.z, n.x, n.y, n.z;
+  }
+  Eigen::Vector3d av, abar;
+  for (int it = 0; it < 4; ++it) {
+    Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+    for (std::size_t t = 0; t < nt; ++t) M += area[t] * w[t] * rows[t] * rows[t].transpose();
+    const Eigen::Matrix3d A = M.topLeftCorner<3, 3>(), B = M.topRightCorner<3, 3>(), C = M.bottomRightCorner<3, 3>();
+    const Eigen::Matrix3d Ci = C.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::Matrix3d S = A - B * Ci * B.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(0.5 * (S + S.transpose()));
+    av = es.eigenvectors().col(0);
+    abar = -Ci * B.transpose() * av;
+    if (!av.allFinite() || !abar.allFinite()) return false;
+    // reweight: residuals far above the typical one (caps, radial end faces) count less
+    std::vector<double> res(nt);
+    Eigen::Matrix<double, 6, 1> u;
+    u << av, abar;
+    std::vector<double> sorted;
+    for (std::size_t t = 0; t < nt; ++t) {
+      res[t] = std::fabs(rows[t].dot(u));
+      if (area[t] > 0) sorted.push_back(res[t]);
+    }
+    if (sorted.empty()) return false;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    const double s = std::max(3 * sorted[sorted.size() / 2], 1e-9);
+    for (std::size_t t = 0; t < nt; ++t) w[t] = 1 / (1 + (res[t] / s) * (res[t] / s));
+  }
+  const Vec3 d = normalized(V(av));
+  const Vec3 ab = V(abar);
+  // abar = -a x p + c a  ->  the part of p normal to a is a x abar (scaled coordinates)
+  p_out = origin + size * cross(d, ab);
+  d_out = d;
+  return std::isfinite(p_out.x) && std::isfinite(p_out.y) && std::isfinite(p_out.z);
 }
 
 struct AxisFit {
@@ -258,20 +314,28 @@ void analyse_screw(const dem::TriMesh& m, const Axis& ax, ScrewReport& s) {
   s.is_screw = true;
   s.hand = c > 0 ? Hand::right : Hand::left;
   s.pitch_m = 2 * kPi * std::fabs(c);
-  // pitch along the length: ten slices
+  // pitch along the length: ten slices; slices with little flight face (the run-out at the
+  // ends) are left out
   s.pitch_min_m = INFINITY;
   s.pitch_max_m = 0;
+  std::vector<double> slice_w(10, 0), slice_p(10, 0);
   for (int b = 0; b < 10; ++b) {
     std::vector<std::pair<double, double>> sl;
     for (std::size_t i = 0; i < leads.size(); ++i)
-      if (lead_z[i] >= b * L / 10 && lead_z[i] < (b + 1) * L / 10 && leads[i].first * c > 0) sl.push_back(leads[i]);
-    if (sl.size() < 8) continue;
-    const double pb = 2 * kPi * std::fabs(weighted_median(sl));
-    s.pitch_min_m = std::min(s.pitch_min_m, pb);
-    s.pitch_max_m = std::max(s.pitch_max_m, pb);
+      if (lead_z[i] >= b * L / 10 && lead_z[i] < (b + 1) * L / 10 && leads[i].first * c > 0) {
+        sl.push_back(leads[i]);
+        slice_w[b] += leads[i].second;
+      }
+    if (sl.size() >= 8) slice_p[b] = 2 * kPi * std::fabs(weighted_median(sl));
+  }
+  const double wmax = *std::max_element(slice_w.begin(), slice_w.end());
+  for (int b = 0; b < 10; ++b) {
+    if (slice_w[b] < 0.5 * wmax || !(slice_p[b] > 0)) continue;
+    s.pitch_min_m = std::min(s.pitch_min_m, slice_p[b]);
+    s.pitch_max_m = std::max(s.pitch_max_m, slice_p[b]);
   }
   if (!(s.pitch_max_m > 0)) s.pitch_min_m = s.pitch_max_m = s.pitch_m;
-  s.variable_pitch = (s.pitch_max_m - s.pitch_min_m) > 0.02 * s.pitch_m;
+  s.variable_pitch = (s.pitch_max_m - s.pitch_min_m) > 0.03 * s.pitch_m;
   auto local_pitch = [&](double zz) {
     if (!s.variable_pitch) return s.pitch_m;
     std::vector<std::pair<double, double>> sl;
@@ -461,12 +525,20 @@ MeshReport inspect(const dem::TriMesh& m, const InspectOptions& opt) {
       C += ar / 12 * (a * a.transpose() + b * b.transpose() + cc * cc.transpose() + s * s.transpose());
     }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+    // candidates: the best-fitting helical motion, then the principal directions
+    std::vector<std::pair<Vec3, Vec3>> cand;
+    Vec3 hp, hd;
+    if (helical_fit(m, c, std::max(diag, 1e-300), hp, hd)) cand.push_back({hp, hd});
+    for (int k = 0; k < 3; ++k) cand.push_back({c, normalized(V(es.eigenvectors().col(k)))});
     AxisFit best;
     double best_score = -INFINITY;
-    for (int k = 0; k < 3; ++k) {
-      const AxisFit f = refine_axis(m, c, normalized(V(es.eigenvectors().col(k))));
+    for (std::size_t k = 0; k < cand.size(); ++k) {
+      const AxisFit f = refine_axis(m, cand[k].first, cand[k].second);
       const double rel = f.R > 0 ? f.rms / f.R : INFINITY;
       const double score = f.envelope + 0.5 * f.coverage - 10 * std::min(rel, 1.0);
+      if (std::getenv("AUGUR_DEBUG_AXIS"))
+        std::fprintf(stderr, "candidate %zu: d %g %g %g R %g rms %g env %g cov %g\n", k, f.d.x, f.d.y, f.d.z, f.R, f.rms,
+                     f.envelope, f.coverage);
       if (score > best_score) {
         best_score = score;
         best = f;

@@ -5,6 +5,8 @@
 // file and the fix.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -250,4 +252,228 @@ TEST(Geometry, ParametersFromAKeyValueMap) {
   EXPECT_NE(msg({{"shaft_diameter_m", "0.2"}}).find("smaller than outer_diameter_m"), std::string::npos);
   const g::HousingParams h = g::housing_params_from_map({{"shape", "tube"}, {"screw_outer_diameter_m", "0.1"}});
   EXPECT_EQ(h.shape, g::HousingParams::Shape::tube);
+}
+
+namespace {
+
+// hit parameters of the ray o + t d with the mesh (brute force), for measuring truth
+std::vector<double> ray_hits(const TriMesh& m, const Vec3& o, const Vec3& d) {
+  std::vector<double> ts;
+  for (std::size_t t = 0; t < m.num_triangles(); ++t) {
+    const Vec3 a = m.vertex(static_cast<int>(t), 0), e1 = m.vertex(static_cast<int>(t), 1) - a,
+               e2 = m.vertex(static_cast<int>(t), 2) - a;
+    const Vec3 p = cross(d, e2);
+    const double det = dot(e1, p);
+    if (std::fabs(det) < 1e-30) continue;
+    const Vec3 s = o - a, q = cross(s, e1);
+    const double u = dot(s, p) / det, v = dot(d, q) / det;
+    if (u >= 0 && v >= 0 && u + v <= 1) ts.push_back(dot(e2, q) / det);
+  }
+  std::sort(ts.begin(), ts.end());
+  return ts;
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+// The fish-feeder auger (Meshmixer export, millimetres, axis along x near y = 0,
+// z = 10.7 mm).  Truth measured here independently of inspect: the tip and
+// shaft radii from the vertex radii about the nominal axis, the pitch from the
+// spacing of the flight crossings along lines parallel to the axis.
+TEST(Geometry, FishFeederAugerIsMeasured) {
+  ASSERT_TRUE(std::filesystem::exists(kFish)) << kFish;
+  const TriMesh m = g::load_cad(kFish, 1e-3);
+  const Vec3 p0{0, 0, 0.0107}, x{1, 0, 0};
+  std::vector<double> r;
+  double rmax = 0;
+  for (const auto& v : m.vertices()) {
+    r.push_back(line_dist(v, p0, x));
+    rmax = std::max(rmax, r.back());
+  }
+  std::vector<double> tip, shaft;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (r[i] > 0.97 * rmax) tip.push_back(r[i]);
+    if (std::fabs(m.vertices()[i].x) < 0.025 && r[i] > 0.0045 && r[i] < 0.0055) shaft.push_back(r[i]);
+  }
+  const double D_true = 2 * median_of(tip), d_true = 2 * median_of(shaft);
+  std::vector<double> gaps;
+  for (int k = 0; k < 8; ++k) {
+    const double a = 2 * std::numbers::pi * k / 8;
+    const std::vector<double> h = ray_hits(m, p0 + Vec3{-0.05, 0.0078 * std::cos(a), 0.0078 * std::sin(a)}, x);
+    for (std::size_t i = 0; i + 3 < h.size(); i += 2) gaps.push_back(0.5 * (h[i + 2] + h[i + 3] - h[i] - h[i + 1]));
+  }
+  const double pitch_true = median_of(gaps);
+
+  const g::MeshReport rep = g::inspect(m, {.particle_diameter_m = 0.002, .axis = {}, .find_axis = true});
+  ASSERT_TRUE(rep.axis.found) << rep.axis.why_not;
+  ASSERT_TRUE(rep.screw.is_screw) << rep.screw.why_not;
+  const auto& a = rep.axis.axis;
+  const auto& s = rep.screw;
+  std::printf("  truth D %.4f mm, d %.4f mm, pitch %.4f mm; inspect D %.4f, d %.4f, pitch %.4f, L %.3f mm,\n"
+              "  axis through x = 0 at (y, z) = (%.4f, %.4f) mm, %.3f deg from x\n",
+              1e3 * D_true, 1e3 * d_true, 1e3 * pitch_true, 1e3 * s.outer_diameter_m, 1e3 * s.shaft_diameter_m,
+              1e3 * s.pitch_m, 1e3 * s.length_m, 1e3 * (a.point_m.y - a.point_m.x * a.direction.y / a.direction.x),
+              1e3 * (a.point_m.z - a.point_m.x * a.direction.z / a.direction.x),
+              std::acos(std::fabs(a.direction.x)) * 180 / std::numbers::pi);
+  // the axis: within 0.5 degree of x and within 1 % of the diameter of the nominal line along its length
+  EXPECT_LT(std::acos(std::fabs(a.direction.x)), 0.5 * std::numbers::pi / 180);
+  for (const double xe : {-0.04, 0.0, 0.04}) {
+    const Vec3 q = a.point_m + ((xe - a.point_m.x) / a.direction.x) * a.direction;
+    EXPECT_LT(line_dist(q, p0, x), 0.01 * D_true) << "at x = " << xe;
+  }
+  EXPECT_LT(rel(s.outer_diameter_m, D_true), 0.01);
+  EXPECT_LT(rel(s.shaft_diameter_m, d_true), 0.01);
+  EXPECT_LT(rel(s.pitch_m, pitch_true), 0.01);
+  EXPECT_LT(rel(s.length_m, 0.080), 0.01);
+  EXPECT_EQ(s.starts, 1);
+  EXPECT_EQ(s.hand, g::Hand::left);  // the flight turns clockwise about +x as x grows
+  EXPECT_EQ(rep.open_edges, 0);
+  EXPECT_EQ(rep.bodies, 1);
+}
+
+// assets/screw_sample.step is built by geometry/make_step_sample.cpp (OpenCASCADE:
+// cylinder fused with a swept rectangular flight; R 20 mm, shaft 8 mm, pitch 30 mm,
+// flight 4 mm, length 100 mm, right-handed); assets/screw_sample.stl is its
+// tessellation in millimetres.  Both must give the same inspection, and the truth.
+TEST(Geometry, StepAndItsStlAgree) {
+  const std::string step = kSrc + "/assets/screw_sample.step", stl = kSrc + "/assets/screw_sample.stl";
+  const TriMesh ms = g::load_cad(step, g::CadOptions{});  // STEP: units from the file
+  const TriMesh ml = g::load_cad(stl, g::parse_unit("mm"));
+  for (const TriMesh* m : {&ms, &ml}) {
+    EXPECT_TRUE(m->issues().empty());
+    EXPECT_EQ(m->num_open_edges(), 0);
+  }
+  const g::MeshReport a = g::inspect(ms), b = g::inspect(ml);
+  ASSERT_TRUE(a.screw.is_screw && b.screw.is_screw);
+  auto same = [](double x, double y) { return std::fabs(x - y) <= 0.005 * std::fabs(y); };
+  EXPECT_TRUE(same(a.screw.outer_diameter_m, b.screw.outer_diameter_m));
+  EXPECT_TRUE(same(a.screw.shaft_diameter_m, b.screw.shaft_diameter_m));
+  EXPECT_TRUE(same(a.screw.pitch_m, b.screw.pitch_m));
+  EXPECT_TRUE(same(a.screw.length_m, b.screw.length_m));
+  EXPECT_TRUE(same(a.screw.flight_thickness_m, b.screw.flight_thickness_m));
+  EXPECT_EQ(a.screw.starts, b.screw.starts);
+  EXPECT_EQ(a.screw.hand, b.screw.hand);
+  EXPECT_LT(norm(a.axis.axis.point_m - b.axis.axis.point_m), 1e-5);
+  EXPECT_GT(std::fabs(dot(a.axis.axis.direction, b.axis.axis.direction)), 1 - 1e-8);
+  // and the generating values (STEP read in its own unit, millimetres, converted to metres)
+  EXPECT_LT(rel(a.screw.outer_diameter_m, 0.040), 0.01);
+  EXPECT_LT(rel(a.screw.shaft_diameter_m, 0.016), 0.01);
+  EXPECT_LT(rel(a.screw.pitch_m, 0.030), 0.01);
+  EXPECT_LT(rel(a.screw.length_m, 0.100), 0.01);
+  EXPECT_LT(rel(a.screw.flight_thickness_m, 0.004), 0.02);
+  EXPECT_EQ(a.screw.starts, 1);
+  EXPECT_EQ(a.screw.hand, g::Hand::right);
+}
+
+// Tessellation follows the particle size: a smaller particle gives a finer STEP mesh.
+TEST(Geometry, StepDeflectionFollowsTheParticles) {
+  const std::string step = kSrc + "/assets/screw_sample.step";
+  g::CadOptions coarse, fine;
+  coarse.particle_diameter_m = 0.004;
+  fine.particle_diameter_m = 0.0005;
+  EXPECT_GT(static_cast<double>(g::load_cad(step, fine).num_triangles()),
+            1.5 * static_cast<double>(g::load_cad(step, coarse).num_triangles()));
+}
+
+// Bad input: exit code 2 and a message naming the file and the fix.
+TEST(Geometry, BadInputIsNamed) {
+  std::string err;
+  EXPECT_EQ(run_mesh({"inspect", "no/such/screw.stl", "--unit", "mm"}, &err), 2);
+  EXPECT_NE(err.find("no/such/screw.stl"), std::string::npos) << err;
+  EXPECT_NE(err.find("does not exist"), std::string::npos) << err;
+
+  {
+    std::ofstream(tmp("garbage.step")) << "this is not ISO-10303-21\n";
+    std::ofstream(tmp("garbage.stl")) << "solid x\n facet normal 0 0 1\n outer loop\n vertex 0 0\n";
+    std::ofstream(tmp("model.xyz")) << "1 2 3\n";
+  }
+  EXPECT_EQ(run_mesh({"inspect", tmp("garbage.step")}, &err), 2);
+  EXPECT_NE(err.find("garbage.step"), std::string::npos) << err;
+  EXPECT_NE(err.find("re-export"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"inspect", tmp("garbage.stl"), "--unit", "mm"}, &err), 2);
+  EXPECT_NE(err.find("garbage.stl"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"inspect", tmp("model.xyz")}, &err), 2);
+  EXPECT_NE(err.find("unsupported format '.xyz'"), std::string::npos) << err;
+  EXPECT_NE(err.find("export STEP"), std::string::npos) << err;
+
+  // STL without a unit
+  EXPECT_EQ(run_mesh({"inspect", kFish}, &err), 2);
+  EXPECT_NE(err.find("fish_feeder_auger.stl' has no units"), std::string::npos) << err;
+  EXPECT_NE(err.find("--unit mm"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"inspect", kFish, "--unit", "furlong"}, &err), 2);
+  EXPECT_NE(err.find("unit 'furlong'"), std::string::npos) << err;
+
+  // no plausible rotation axis: a box
+  {
+    std::vector<Vec3> v;
+    for (int i = 0; i < 8; ++i) v.push_back({0.1 * (i & 1), 0.2 * ((i >> 1) & 1), 0.3 * ((i >> 2) & 1)});
+    std::vector<std::array<int, 3>> t = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                         {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    g::write_stl(TriMesh(v, t), tmp("box.stl"));
+  }
+  EXPECT_EQ(run_mesh({"inspect", tmp("box.stl"), "--unit", "m"}, &err), 2);
+  EXPECT_NE(err.find("box.stl"), std::string::npos) << err;
+  EXPECT_NE(err.find("no plausible rotation axis"), std::string::npos) << err;
+  EXPECT_NE(err.find("--axis-point"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"inspect", tmp("box.stl"), "--unit", "m", "--no-axis"}, &err), 0) << err;
+
+  // far too large or small for the particles (millimetre file read as metres, and the reverse)
+  EXPECT_EQ(run_mesh({"inspect", kFish, "--unit", "m", "--particle-diameter", "0.000002"}, &err), 2);
+  EXPECT_NE(err.find("fish_feeder_auger.stl"), std::string::npos) << err;
+  EXPECT_NE(err.find("far too large"), std::string::npos) << err;
+  EXPECT_NE(err.find("--unit"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"inspect", kFish, "--unit", "1e-6", "--particle-diameter", "0.002"}, &err), 2);
+  EXPECT_NE(err.find("far too small"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"inspect", kFish, "--unit", "mm", "--particle-diameter", "0.002"}, &err), 0) << err;
+
+  // generator parameters
+  EXPECT_EQ(run_mesh({"screw", "--out", tmp("s.stl"), "--outer-diameter", "0.1", "--shaft-diameter", "0.2",
+                      "--pitch", "0.1", "--thickness", "0.005", "--length", "0.5"},
+                     &err),
+            2);
+  EXPECT_NE(err.find("shaft_diameter_m: must be smaller than outer_diameter_m"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"screw", "--out", tmp("s.stl"), "--outer-diameter", "0.1"}, &err), 2);
+  EXPECT_NE(err.find("missing"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"housing", "--out", tmp("h.stl"), "--screw-diameter", "0.1", "--length", "0.5", "--shape",
+                      "tube", "--hopper-height", "0.1"},
+                     &err),
+            2);
+  EXPECT_NE(err.find("hopper_height_m: a hopper needs the trough shape"), std::string::npos) << err;
+  EXPECT_EQ(run_mesh({"inspect", "--help"}), 0);
+  EXPECT_EQ(run_mesh({"screw", "--help"}), 0);
+  EXPECT_EQ(run_mesh({"housing", "--help"}), 0);
+  EXPECT_EQ(run_mesh({"bogus"}, &err), 2);
+}
+
+// `augur mesh screw` in millimetres -> file in metres -> `augur mesh inspect`: the
+// command-line path recovers the parameters within 1 % (the STL stores floats).
+TEST(Geometry, CommandLineRoundTrip) {
+  std::string err;
+  ASSERT_EQ(run_mesh({"screw", "--out", tmp("cli.stl"), "--unit", "mm", "--outer-diameter", "150",
+                      "--shaft-diameter", "48", "--pitch", "120", "--thickness", "6", "--length", "700", "--starts",
+                      "2", "--hand", "left", "--axis-point", "100,-50,20", "--axis", "0,0.6,0.8", "--edge", "8"},
+                     &err),
+            0)
+      << err;
+  const TriMesh m = g::load_cad(tmp("cli.stl"), 1.0);
+  expect_closed(m, "cli screw");
+  const g::MeshReport r = g::inspect(m);
+  ASSERT_TRUE(r.screw.is_screw);
+  EXPECT_LT(rel(r.screw.outer_diameter_m, 0.150), 0.01);
+  EXPECT_LT(rel(r.screw.shaft_diameter_m, 0.048), 0.01);
+  EXPECT_LT(rel(r.screw.pitch_m, 0.120), 0.01);
+  EXPECT_LT(rel(r.screw.length_m, 0.700), 0.01);
+  EXPECT_EQ(r.screw.starts, 2);
+  EXPECT_EQ(r.screw.hand, g::Hand::left);
+  EXPECT_LT(line_dist(r.axis.axis.point_m, {0.1, -0.05, 0.02}, {0, 0.6, 0.8}), 1e-4);
+  ASSERT_EQ(run_mesh({"housing", "--out", tmp("cli_housing.obj"), "--unit", "mm", "--screw-diameter", "150",
+                      "--length", "700", "--hopper-height", "100", "--edge", "10"},
+                     &err),
+            0)
+      << err;
+  expect_closed(g::load_cad(tmp("cli_housing.obj"), 1.0), "cli housing");
 }

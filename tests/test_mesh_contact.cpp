@@ -324,3 +324,60 @@ TEST(MeshContact, StaticForceMatchesPlane) {
     EXPECT_NEAR(norm(f - f_ref) / f_ref.z, 0.0, 1e-9) << c.x << " " << c.y;
   }
 }
+
+// Periodic domain (x, y) with a floor spanning exactly one period: an analytic
+// plane, and a triangulated square whose border edges are the seams with its
+// periodic copies.  A sphere rolling diagonally across the seams (and near
+// the corner where four copies meet) keeps one contact and F_n within 0.5 %
+// of m g.  Caught: the plane counted once per periodic image of the sphere
+// (2 m g within 2 R + skin of a box face), and the mesh's border edge touched
+// by the image (up to 2 m g on the seam).
+TEST(MeshContact, PeriodicFloorSeamsNoDoubleContact) {
+  const double L = 0.1;
+  for (const bool mesh : {false, true}) {
+    Model m = base_model(1e8, 0.5, 0.5, {0, 0, -9.81}, 2e-5);
+    m.domain.lo = {0, 0, -0.05};
+    m.domain.hi = {L, L, 0.1};
+    m.domain.periodic = {true, true, false};
+    if (mesh) {
+      m.walls.push_back(Wall::from_mesh("floor", square_mesh(0, 0, L / 10, 10), 1));
+    } else {
+      m.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}, 1));
+    }
+    const double mass = sphere_mass(2500, kR), mg = mass * 9.81;
+    const double E_star = 1e8 / (2 * (1 - 0.09));
+    const double delta0 = std::pow(mg / (4.0 / 3.0 * E_star * std::sqrt(kR)), 2.0 / 3.0);
+    Simulation s(m, 1);
+    // heading for the corner (0, 0) = (L, L) through the seams x = L and y = L
+    const Vec3 v0{0.3, 0.3, 0};
+    s.add_particle(0, kR, {0.07, 0.07, kR - delta0}, v0, {-v0.y / kR, v0.x / kR, 0});
+    double fmin = 1e30, fmax = 0;
+    int bad = 0;
+    for (int k = 1; k <= 10000; ++k) {  // 0.2 s: 0.06 m along each axis, through the corner
+      s.step();
+      if (k * m.dt_s < 0.02) continue;
+      const double fz = s.state().particles.f[0].z;
+      fmin = std::min(fmin, fz);
+      fmax = std::max(fmax, fz);
+      if (s.report().wall_contacts != 1) ++bad;
+    }
+    std::printf("periodic %s floor: F_n/mg in [%.6f, %.6f], steps with != 1 contact: %d\n", mesh ? "mesh" : "plane",
+                fmin / mg, fmax / mg, bad);
+    EXPECT_NEAR(fmin / mg, 1.0, 0.005) << (mesh ? "mesh" : "plane");
+    EXPECT_NEAR(fmax / mg, 1.0, 0.005) << (mesh ? "mesh" : "plane");
+    EXPECT_EQ(bad, 0) << (mesh ? "mesh" : "plane");
+    EXPECT_EQ(s.state().particles.size(), 1u);
+  }
+  // resting exactly on the seam corner, and on a seam: one contact, m g
+  for (const Vec3& c : {Vec3{0, 0, 0}, Vec3{L - 1e-5, 0.05, 0}, Vec3{2e-5, 2e-5, 0}}) {
+    Model m = base_model(1e8, 0.5, 0.5, {0, 0, -9.81}, 2e-5);
+    m.domain.lo = {0, 0, -0.05};
+    m.domain.hi = {L, L, 0.1};
+    m.domain.periodic = {true, true, false};
+    m.walls.push_back(Wall::from_mesh("floor", square_mesh(0, 0, L / 10, 10), 1));
+    Simulation s(m, 1);
+    s.add_particle(0, kR, {c.x, c.y, 0.99 * kR});
+    s.refresh_forces();
+    EXPECT_EQ(s.report().wall_contacts, 1) << c.x << " " << c.y;
+  }
+}

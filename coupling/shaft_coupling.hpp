@@ -1,0 +1,72 @@
+// Two-way coupling of a DEM moving wall (the screw mesh) and the Bullet drive
+// train (machine/shaft_train.hpp).
+//
+// Scheme (explicit, staggered, one exchange per coupling interval of K DEM steps):
+//   1. During the interval the wall turns at the screw speed omega_s Bullet
+//      gave at its start; its angle advances by omega_s dt every DEM step
+//      (continuous, consistent with the wall velocity the contacts see).
+//   2. After every DEM step the particles' torque on the wall about the shaft
+//      axis, T_k, is accumulated with velocity-Verlet weights (1/2 at both
+//      ends of the interval, 1 inside), so the impulse handed to Bullet is
+//      exactly the impulse the particles received: angular momentum of shaft
+//      plus particles is conserved to round-off at every exchange.
+//   3. At the end of the interval Bullet advances K dt with the mean load
+//      torque, in fixed sub-steps no longer than ShaftTrain::max_step_s(); the
+//      motor torque is re-evaluated every sub-step from the rotor speed.
+//   4. The new omega_s goes to the wall for the next interval.
+// Stability: the lag of one interval acts on the DEM load like a delay; it is
+// harmless while K dt is far below the period of the shaft's torsional mode
+// loaded by the bed (K dt omega_c << 1; the default K = 10 DEM steps is of order
+// 1e-4 s against drive-train periods of 1e-2 s and more).  The wall angle
+// differs from Bullet's screw angle by at most K dt |Delta omega| (bounded, not drifting).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+#include "dem/simulation.hpp"
+#include "machine/shaft_train.hpp"
+
+namespace augur::coupling {
+
+struct ShaftCouplingParams {
+  std::size_t wall = 0;        // index of the moving wall in the DEM model (motion: external)
+  Vec3 axis_point_m;           // a point on the shaft axis (world)
+  Vec3 axis{1, 0, 0};          // unit axis; positive rotation right-handed about it
+  int interval_steps = 10;     // DEM steps per exchange (K)
+};
+
+// Motor torque on the rotor (N m) at time t (s) and rotor speed (rad/s).
+using MotorTorque = std::function<double(double t_s, double rotor_speed_rad_s)>;
+
+class ShaftCoupling {
+ public:
+  ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, MotorTorque motor);
+
+  // One DEM step; every K steps the drive train advances.
+  void step();
+
+  // mean torque of the particles on the screw about the axis over the last interval (N m)
+  double load_torque_Nm() const { return last_load_Nm_; }
+  double motor_torque_Nm() const { return last_motor_Nm_; }
+  // work the particles did on the screw so far, from the DEM side (J)
+  double dem_work_on_screw_J() const { return dem_work_J_; }
+  const ShaftCouplingParams& params() const { return p_; }
+
+ private:
+  double axial_torque() const;   // particles' torque on the wall about the axis, this step
+  void exchange();
+
+  dem::Simulation& sim_;
+  machine::ShaftTrain& train_;
+  ShaftCouplingParams p_;
+  MotorTorque motor_;
+  double omega_ = 0;       // wall speed during this interval (rad/s)
+  double angle_ = 0;       // wall angle (rad)
+  double impulse_ = 0;     // weighted torque sum of this interval (N m s)
+  double last_torque_ = 0; // T of the previous DEM step
+  int k_ = 0;              // steps done in this interval
+  double last_load_Nm_ = 0, last_motor_Nm_ = 0, dem_work_J_ = 0;
+};
+
+}  // namespace augur::coupling

@@ -1,0 +1,86 @@
+// The auger's drive train as a Bullet multibody (btMultiBodyDynamicsWorld,
+// double precision).  Bullet stays behind this header.
+//
+//   base (housing, fixed)
+//    ├─ link 0: motor rotor, revolute   (rotor + gearbox inertia reflected to the motor side)
+//    └─ link 1: screw shaft, revolute   (the DEM's moving mesh)
+//
+// The gearbox output turns at theta_r / N; a torsional coupling joins it to
+// the screw:  T_c = k (theta_r / N - theta_s) + c (omega_r / N - omega_s).
+// Joint torques each step (every part separately switchable):
+//   rotor:  T_motor - T_c / (N eta)  (eta when power flows back)  - bearing(omega_r)
+//   screw:  T_c + T_load(DEM) - bearing(omega_s)
+//   bearing(omega) = T_coulomb tanh(omega / omega_smooth) + c_viscous omega
+// Bullet advances with explicit fixed steps (stepSimulation(dt, 0, dt): no
+// hidden sub-steps), the joint-speed clamp lifted and link damping off.
+// Bullet's multibody integrator is semi-implicit Euler, stable for the
+// coupling while omega_c dt < 2, omega_c = sqrt(k (1/J_s + 1/(N^2 J_r)));
+// ShaftTrain::max_step_s() reports 0.1 / omega_c, the step it keeps below.
+#pragma once
+
+#include <memory>
+
+namespace augur::machine {
+
+struct Bearing {
+  bool enabled = true;
+  double coulomb_Nm = 0;          // Coulomb friction torque (seal and bearing)
+  double viscous_Nm_s = 0;        // viscous drag torque per rad/s
+  double smooth_rad_s = 1e-3;     // tanh regularisation of the Coulomb part near zero speed
+  double torque(double omega) const;  // friction torque, signed like omega (the joint gets minus this)
+};
+
+struct GearEfficiency {
+  bool enabled = true;
+  double efficiency = 0.95;       // eta at any load (CEMA: helical 0.95/0.94/0.93 for 1/2/3 stages)
+};
+
+struct ShaftTrainParams {
+  double rotor_inertia_kg_m2 = 0.0131;   // motor rotor + gearbox reflected to the motor shaft
+  double screw_inertia_kg_m2 = 1.0;      // screw about its axis
+  double gear_ratio = 1.0;               // motor speed / screw speed (> 0)
+  GearEfficiency gear;
+  double coupling_stiffness_Nm_rad = 1e4;
+  double coupling_damping_Nm_s_rad = 1.0;
+  Bearing rotor_bearing, screw_bearing;
+};
+
+// Energy bookkeeping (J), integrated with the same steps as the motion.
+struct ShaftTrainEnergy {
+  double motor_work_J = 0;        // integral T_motor omega_r
+  double load_work_J = 0;         // integral T_load omega_s (negative when the material takes energy)
+  double gear_loss_J = 0;
+  double bearing_loss_J = 0;
+  double coupling_damping_loss_J = 0;
+  double kinetic_J = 0;           // of rotor and screw now
+  double coupling_elastic_J = 0;  // now
+};
+
+class ShaftTrain {
+ public:
+  explicit ShaftTrain(const ShaftTrainParams& p);  // throws std::invalid_argument on bad parameters
+  ~ShaftTrain();
+  ShaftTrain(ShaftTrain&&) noexcept;
+  ShaftTrain& operator=(ShaftTrain&&) noexcept;
+
+  // Advances by dt (one Bullet step).  motor_torque_Nm acts on the rotor,
+  // load_torque_Nm on the screw about its axis (from the DEM).
+  void step(double dt, double motor_torque_Nm, double load_torque_Nm);
+  // Sets both speeds consistently (screw speed omega_s, rotor N omega_s), coupling relaxed.
+  void set_speed(double screw_omega_rad_s);
+
+  double rotor_angle_rad() const;
+  double rotor_speed_rad_s() const;
+  double screw_angle_rad() const;
+  double screw_speed_rad_s() const;
+  double coupling_torque_Nm() const;     // T_c at the current state
+  double max_step_s() const;
+  const ShaftTrainParams& params() const;
+  ShaftTrainEnergy energy() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace augur::machine
