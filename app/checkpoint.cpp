@@ -90,7 +90,7 @@ struct Reader {
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const dem::State& s_in) {
+void write_checkpoint(const std::string& path, const dem::State& s_in, const std::vector<double>& extra) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -98,13 +98,14 @@ void write_checkpoint(const std::string& path, const dem::State& s_in) {
     out.write(kMagic, sizeof kMagic);
     Writer w{out};
     visit(w, const_cast<dem::State&>(s_in));  // the writer only reads
+    w.vec(extra);
     out.flush();
     if (!out) throw std::runtime_error("writing checkpoint '" + tmp + "' failed (disk full?)");
   }
   std::filesystem::rename(tmp, path);
 }
 
-dem::State read_checkpoint(const std::string& path) {
+dem::State read_checkpoint(const std::string& path, std::vector<double>* extra) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("checkpoint '" + path + "' does not exist or cannot be read");
   const std::uint64_t size = std::filesystem::file_size(path);
@@ -115,6 +116,9 @@ dem::State read_checkpoint(const std::string& path) {
   Reader r{in, path, size - sizeof magic};
   dem::State s;
   visit(r, s);
+  std::vector<double> more;
+  r.vec(more);
+  if (extra) *extra = std::move(more);
   if (!in || r.left != 0) throw std::runtime_error("checkpoint '" + path + "' is truncated or corrupt");
   return s;
 }

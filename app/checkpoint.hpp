@@ -5,13 +5,15 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "dem/model.hpp"
 
 namespace augur::app {
 
-void write_checkpoint(const std::string& path, const dem::State& s);
+// `extra`: the evolving numbers of coupled models (drive train, coupling), saved after the DEM state.
+void write_checkpoint(const std::string& path, const dem::State& s, const std::vector<double>& extra = {});
 // Throws std::runtime_error naming the file if it is missing, truncated or not a checkpoint.
-dem::State read_checkpoint(const std::string& path);
+dem::State read_checkpoint(const std::string& path, std::vector<double>* extra = nullptr);
 
 }  // namespace augur::app

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -60,7 +61,8 @@ std::string clock_text(double s) {
 // --- the run ------------------------------------------------------------------
 
 // Time-series columns: fixed ones, then per outlet and per wall.
-std::vector<io::Column> series_columns(const dem::Model& m) {
+std::vector<io::Column> series_columns(const Scenario& sc) {
+  const dem::Model& m = sc.model;
   std::vector<io::Column> c = {{"time_s", "s"},
                                {"step", "1"},
                                {"particles", "1"},
@@ -79,6 +81,19 @@ std::vector<io::Column> series_columns(const dem::Model& m) {
     c.push_back({"outlet." + o.name + ".discharged_kg", "kg"});
     c.push_back({"outlet." + o.name + ".mass_flow_kg_s", "kg/s"});
   }
+  if (sc.machine) {
+    for (io::Column col : std::vector<io::Column>{{"shaft_speed_rpm", "rev/min"},
+                                                  {"motor_speed_rpm", "rev/min"},
+                                                  {"motor_torque_Nm", "N m"},
+                                                  {"coupling_torque_Nm", "N m"},
+                                                  {"shaft_torque_dem_Nm", "N m"},
+                                                  {"mechanical_power_W", "W"},
+                                                  {"motor_work_J", "J"},
+                                                  {"dem_work_on_shaft_J", "J"},
+                                                  {"gear_loss_J", "J"},
+                                                  {"bearing_loss_J", "J"}})
+      c.push_back(col);
+  }
   const char* xyz[3] = {"x", "y", "z"};
   for (const auto& w : m.walls) {
     for (int d = 0; d < 3; ++d) c.push_back({"wall." + w.name + ".force_" + xyz[d] + "_N", "N"});
@@ -94,6 +109,7 @@ class Runner {
   int start() {
     try {
       sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
+      make_machine();
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(sc_.path + ": " + e.what());
     }
@@ -106,10 +122,11 @@ class Runner {
       }
     }
     sim_->refresh_forces();
+    if (coupling_) coupling_->begin();
     fs::create_directories(dir_);
     io::write_file_atomic(dir_ / "scenario.yaml", sc_.text);
     io::write_file_atomic(dir_ / "source_path.txt", fs::absolute(sc_.path).string());
-    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, series_columns(sc_.model)));
+    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, series_columns(sc_)));
     last_outlet_kg_.assign(sc_.model.outlets.size(), 0.0);
     last_row_time_s_ = 0;
     record(true);
@@ -117,11 +134,18 @@ class Runner {
   }
 
   int resume() {
-    const dem::State s = read_checkpoint((dir_ / "checkpoint.bin").string());
+    std::vector<double> extra;
+    const dem::State s = read_checkpoint((dir_ / "checkpoint.bin").string(), &extra);
     YAML::Node meta = YAML::LoadFile((dir_ / "checkpoint.json").string());
     sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
+    make_machine();
     sim_->set_threads(opt_.threads);
     sim_->restore(s);
+    if (coupling_) {
+      if (extra.size() != 17) throw std::runtime_error("checkpoint.bin holds no drive-train state for this scenario's machine");
+      train_->load(std::vector<double>(extra.begin(), extra.begin() + 9));
+      coupling_->load(std::vector<double>(extra.begin() + 9, extra.end()));
+    }
     last_row_time_s_ = unhex(meta["last_row_time_s"].as<std::string>());
     for (const auto& v : meta["last_outlet_kg"]) last_outlet_kg_.push_back(unhex(v.as<std::string>()));
     if (last_outlet_kg_.size() != sc_.model.outlets.size()) throw std::runtime_error("checkpoint.json does not match the scenario");
@@ -146,7 +170,10 @@ class Runner {
     const bool tty = isatty(STDERR_FILENO);
     int status = kExitOk;
     while (sim_->state().step < total) {
-      sim_->step();
+      if (coupling_)
+        coupling_->step();
+      else
+        sim_->step();
       particle_steps += static_cast<double>(sim_->state().particles.size());
       const std::int64_t k = sim_->state().step;
       const bool last = k == total;
@@ -213,6 +240,20 @@ class Runner {
       v.push_back(dt_row > 0 ? (L.outlet_kg[k] - last_outlet_kg_[k]) / dt_row : 0.0);
       last_outlet_kg_[k] = L.outlet_kg[k];
     }
+    if (coupling_) {
+      const machine::ShaftTrainEnergy en = train_->energy();
+      const double rpm = 60 / (2 * std::numbers::pi);
+      v.push_back(train_->screw_speed_rad_s() * rpm);
+      v.push_back(train_->rotor_speed_rad_s() * rpm);
+      v.push_back(coupling_->motor_torque_Nm());
+      v.push_back(train_->coupling_torque_Nm());
+      v.push_back(coupling_->load_torque_Nm());
+      v.push_back(coupling_->motor_torque_Nm() * train_->rotor_speed_rad_s());
+      v.push_back(en.motor_work_J);
+      v.push_back(coupling_->dem_work_on_screw_J());
+      v.push_back(en.gear_loss_J);
+      v.push_back(en.bearing_loss_J);
+    }
     for (std::size_t w = 0; w < sc_.model.walls.size(); ++w) {
       const dem::WallLoad load = w < r.wall_loads.size() ? r.wall_loads[w] : dem::WallLoad{};
       for (int d = 0; d < 3; ++d) v.push_back(load.force_N[d]);
@@ -224,7 +265,13 @@ class Runner {
 
   void checkpoint() {
     out_->flush();
-    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state());
+    std::vector<double> extra;
+    if (coupling_) {
+      extra = train_->save();
+      const std::vector<double> c = coupling_->save();
+      extra.insert(extra.end(), c.begin(), c.end());
+    }
+    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra);
     io::JsonValue::Array outlets;
     for (double x : last_outlet_kg_) outlets.emplace_back(hex(x));
     io::write_json(dir_ / "checkpoint.json",
@@ -296,11 +343,28 @@ class Runner {
                    static_cast<long long>(L.lost), L.lost_kg);
   }
 
+  void make_machine() {
+    if (!sc_.machine) return;
+    const MachineSpec& ms = *sc_.machine;
+    train_.emplace(ms.train);
+    coupling::Drive drive;
+    const double N = ms.train.gear_ratio, w_full = ms.speed_rpm * 2 * std::numbers::pi / 60;
+    const double t0 = ms.start_s, ramp = ms.ramp_s;
+    drive.speed = [=](double t) {
+      if (t <= t0) return 0.0;
+      const double f = ramp > 0 ? std::min(1.0, (t - t0) / ramp) : 1.0;
+      return N * w_full * f;
+    };
+    coupling_.emplace(*sim_, *train_, ms.coupling, drive);
+  }
+
   const Scenario& sc_;
   RunOptions opt_;
   fs::path dir_;
   std::unique_ptr<dem::Simulation> sim_;
   std::optional<io::RunOutput> out_;
+  std::optional<machine::ShaftTrain> train_;
+  std::optional<coupling::ShaftCoupling> coupling_;
   std::vector<double> last_outlet_kg_;
   double last_row_time_s_ = 0;
 };

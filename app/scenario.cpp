@@ -502,6 +502,72 @@ void check_nesting(const std::string& text, const std::string& file) {
   if (indent_max > 256) throw ScenarioError(file + ": indentation deeper than 256 columns; expected a scenario file");
 }
 
+
+machine::Bearing read_bearing(Obj& parent, const std::string& key) {
+  machine::Bearing b;
+  b.enabled = parent.has(key);
+  if (!b.enabled) return b;
+  Obj o = parent.child(key, true);
+  b.enabled = o.boolean("enabled", true);
+  b.coulomb_Nm = o.num("coulomb_Nm", 0.0, "a friction torque >= 0 (N m)", non_negative);
+  b.viscous_Nm_s = o.num("viscous_Nm_s", 0.0, "a viscous coefficient >= 0 (N m s/rad)", non_negative);
+  b.smooth_rad_s = o.num("smooth_rad_s", 1e-3, "a regularisation speed > 0 (rad/s)", positive);
+  o.finish();
+  return b;
+}
+
+// machine: the driven shaft, its drive train and drive (docs/scenario_format.md).
+void read_machine(Obj& root, Scenario& sc) {
+  if (!root.has("machine")) return;
+  Obj mo = root.child("machine", true);
+  MachineSpec ms;
+  dem::Model& m = sc.model;
+  {
+    Obj sh = mo.child("shaft", true);
+    ms.wall_name = sh.str("wall", "", true);
+    std::size_t w = m.walls.size();
+    for (std::size_t k = 0; k < m.walls.size(); ++k)
+      if (m.walls[k].name == ms.wall_name) w = k;
+    if (w == m.walls.size()) sh.fail("wall", "the name of a wall defined under walls");
+    if (m.walls[w].motion.kind != dem::WallMotion::Kind::external)
+      sh.fail("wall", "a wall with motion: {type: external} (the drive train moves it)");
+    ms.coupling.wall = w;
+    ms.coupling.axis_point_m = sh.vec3("axis_point_m", {}, true);
+    ms.coupling.axis = sh.direction("axis", {}, true);
+    m.walls[w].moment_point = ms.coupling.axis_point_m;  // its torque is reported about the axis
+    ms.train.screw_inertia_kg_m2 = sh.num("inertia_kg_m2", "the shaft's moment of inertia about its axis > 0 (kg m^2)", positive);
+    ms.train.screw_bearing = read_bearing(sh, "bearing");
+    sh.finish();
+  }
+  {
+    Obj g = mo.child("gearbox", false);
+    ms.train.gear_ratio = g.num("ratio", 1.0, "a gear ratio > 0 (motor speed / shaft speed)", positive);
+    ms.train.gear.efficiency = g.num("efficiency", 1.0, "an efficiency in (0, 1]", [](double e) { return e > 0 && e <= 1; });
+    ms.train.gear.enabled = g.boolean("losses", ms.train.gear.efficiency < 1);
+    g.finish();
+  }
+  {
+    Obj c = mo.child("coupling", true);
+    ms.train.coupling_stiffness_Nm_rad = c.num("stiffness_Nm_rad", "a torsional stiffness > 0 (N m/rad)", positive);
+    ms.train.coupling_damping_Nm_s_rad = c.num("damping_Nm_s_rad", 0.0, "a torsional damping >= 0 (N m s/rad)", non_negative);
+    ms.coupling.interval_steps = static_cast<int>(c.integer("interval_steps", 10, 1, 100000));
+    c.finish();
+  }
+  {
+    Obj d = mo.child("drive", true);
+    ms.drive = d.choice("type", "", {"speed"});
+    ms.train.rotor_inertia_kg_m2 = d.num("rotor_inertia_kg_m2", "the rotor's moment of inertia > 0 (kg m^2)", positive);
+    ms.train.rotor_bearing = read_bearing(d, "bearing");
+    ms.start_s = d.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+    if (ms.drive == "speed") {
+      ms.speed_rpm = d.num("rpm", "the shaft speed (rev/min)", any);
+      ms.ramp_s = d.num("ramp_s", 0.0, "a ramp time >= 0 (s)", non_negative);
+    }
+    d.finish();
+  }
+  mo.finish();
+  sc.machine = ms;
+}
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
@@ -700,6 +766,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     if (sc.end_s / m.dt_s > 1e12) t.fail("end_s", "fewer than 1e12 steps");
     t.finish();
   }
+
+  read_machine(root, sc);
 
   // output
   {

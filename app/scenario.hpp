@@ -11,7 +11,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "coupling/shaft_coupling.hpp"
 #include "dem/model.hpp"
+#include "machine/shaft_train.hpp"
 
 namespace augur::app {
 
@@ -28,6 +32,17 @@ struct StepBound {
   double bound_s = 0;           // largest accepted step: min(0.5 t_R, t_H / 10)
 };
 
+// The driven shaft: which wall it is, its drive train and its drive.
+struct MachineSpec {
+  std::string wall_name;
+  machine::ShaftTrainParams train;
+  coupling::ShaftCouplingParams coupling;
+  std::string drive = "speed";     // speed (ideal source)
+  double speed_rpm = 0;            // drive speed: screw speed reached after the ramp (rev/min)
+  double ramp_s = 0;               // linear ramp from 0 (s)
+  double start_s = 0;              // the drive starts (s)
+};
+
 struct Scenario {
   std::string path;        // file as given (messages)
   std::string text;        // the YAML text after --set overrides (stored in the output)
@@ -40,6 +55,7 @@ struct Scenario {
   double snapshot_interval_s = 0;     // particle snapshots (0: first and last only)
   double series_interval_s = 0;       // time-series rows
   StepBound step_bound;
+  std::optional<MachineSpec> machine;  // a motor-driven shaft coupled to one wall
 };
 
 // Reads and validates a scenario.  `overrides` are "key.path=value" strings

@@ -5,8 +5,9 @@
 
 namespace augur::coupling {
 
-ShaftCoupling::ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, MotorTorque motor)
-    : sim_(sim), train_(train), p_(p), motor_(std::move(motor)) {
+ShaftCoupling::ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, Drive drive)
+    : sim_(sim), train_(train), p_(p), drive_(std::move(drive)) {
+  if (!drive_.torque && !drive_.speed) throw std::invalid_argument("coupling: the drive gives neither a torque nor a speed");
   if (p_.wall >= sim_.model().walls.size()) throw std::invalid_argument("coupling: no wall with index " + std::to_string(p_.wall));
   if (sim_.model().walls[p_.wall].motion.kind != dem::WallMotion::Kind::external)
     throw std::invalid_argument("coupling: wall '" + sim_.model().walls[p_.wall].name + "' must have motion: external");
@@ -16,6 +17,9 @@ ShaftCoupling::ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, c
           std::fabs(sim_.model().walls[p_.wall].moment_point.z - p_.axis_point_m.z) > 0)
     throw std::invalid_argument("coupling: the wall's moment point must be the axis point");
   p_.axis = normalized(p_.axis);
+}
+
+void ShaftCoupling::begin() {
   omega_ = train_.screw_speed_rad_s();
   angle_ = 0;
   dem::set_rotation(sim_.mutable_state().walls[p_.wall], p_.axis_point_m, p_.axis, angle_, omega_);
@@ -50,15 +54,37 @@ void ShaftCoupling::exchange() {
   const double t0 = sim_.state().time_s - span;
   double motor_mean = 0;
   for (int s = 0; s < sub; ++s) {
-    const double Tm = motor_(t0 + s * h, train_.rotor_speed_rad_s());
+    const double t = t0 + s * h;
+    double Tm = 0;
+    if (drive_.speed) {
+      Tm = train_.step_at_speed(h, drive_.speed(t + h), load);
+    } else {
+      Tm = drive_.torque(t, train_.rotor_speed_rad_s());
+      train_.step(h, Tm, load);
+    }
     motor_mean += Tm / sub;
-    train_.step(h, Tm, load);
   }
   last_load_Nm_ = load;
   last_motor_Nm_ = motor_mean;
   omega_ = train_.screw_speed_rad_s();
   impulse_ = 0;
   k_ = 0;
+}
+
+std::vector<double> ShaftCoupling::save() const {
+  return {omega_, angle_, impulse_, last_torque_, static_cast<double>(k_), last_load_Nm_, last_motor_Nm_, dem_work_J_};
+}
+
+void ShaftCoupling::load(const std::vector<double>& v) {
+  if (v.size() != 8) throw std::invalid_argument("coupling state: expected 8 numbers, got " + std::to_string(v.size()));
+  omega_ = v[0];
+  angle_ = v[1];
+  impulse_ = v[2];
+  last_torque_ = v[3];
+  k_ = static_cast<int>(v[4]);
+  last_load_Nm_ = v[5];
+  last_motor_Nm_ = v[6];
+  dem_work_J_ = v[7];
 }
 
 }  // namespace augur::coupling

@@ -23,6 +23,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <vector>
 
 #include "dem/simulation.hpp"
 #include "machine/shaft_train.hpp"
@@ -36,13 +37,21 @@ struct ShaftCouplingParams {
   int interval_steps = 10;     // DEM steps per exchange (K)
 };
 
-// Motor torque on the rotor (N m) at time t (s) and rotor speed (rad/s).
-using MotorTorque = std::function<double(double t_s, double rotor_speed_rad_s)>;
+// The drive: given time t (s) and the rotor speed (rad/s), either a motor
+// torque on the rotor (N m), or, for an ideal speed source, the rotor speed
+// it imposes (rad/s).
+struct Drive {
+  std::function<double(double t_s, double rotor_speed_rad_s)> torque;  // motor
+  std::function<double(double t_s)> speed;                             // ideal speed source (used if set)
+};
 
 class ShaftCoupling {
  public:
-  ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, MotorTorque motor);
+  ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, Drive drive);
 
+  // Starts a new run: the wall at angle 0 turning at the train's screw speed,
+  // forces refreshed.  (A resumed run calls load() instead.)
+  void begin();
   // One DEM step; every K steps the drive train advances.
   void step();
 
@@ -53,6 +62,10 @@ class ShaftCoupling {
   double dem_work_on_screw_J() const { return dem_work_J_; }
   const ShaftCouplingParams& params() const { return p_; }
 
+  // The coupling's own evolving numbers (checkpoints; the drive train saves its own).
+  std::vector<double> save() const;
+  void load(const std::vector<double>& v);
+
  private:
   double axial_torque() const;   // particles' torque on the wall about the axis, this step
   void exchange();
@@ -60,7 +73,7 @@ class ShaftCoupling {
   dem::Simulation& sim_;
   machine::ShaftTrain& train_;
   ShaftCouplingParams p_;
-  MotorTorque motor_;
+  Drive drive_;
   double omega_ = 0;       // wall speed during this interval (rad/s)
   double angle_ = 0;       // wall angle (rad)
   double impulse_ = 0;     // weighted torque sum of this interval (N m s)

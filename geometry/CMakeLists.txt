@@ -39,4 +39,4 @@ target_link_libraries(augur_geometry PUBLIC augur_dem PRIVATE augur_options Eige
 add_executable(make_step_sample make_step_sample.cpp)
 target_include_directories(make_step_sample SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(make_step_sample PRIVATE augur_geometry augur_options
-  TKSTEP TKXSBase TKBO TKOffset TKPrim TKTopAlgo TKBRep TKGeomAlgo TKG2d TKG3d TKGeomBase TKMath TKernel)
+  TKSTEP TKIGES TKXSBase TKBO TKOffset TKPrim TKTopAlgo TKBRep TKGeomAlgo TKG2d TKG3d TKGeomBase TKMath TKernel)

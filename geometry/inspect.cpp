@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <numbers>
 #include <numeric>
 
@@ -536,9 +535,6 @@ MeshReport inspect(const dem::TriMesh& m, const InspectOptions& opt) {
       const AxisFit f = refine_axis(m, cand[k].first, cand[k].second);
       const double rel = f.R > 0 ? f.rms / f.R : INFINITY;
       const double score = f.envelope + 0.5 * f.coverage - 10 * std::min(rel, 1.0);
-      if (std::getenv("AUGUR_DEBUG_AXIS"))
-        std::fprintf(stderr, "candidate %zu: d %g %g %g R %g rms %g env %g cov %g\n", k, f.d.x, f.d.y, f.d.z, f.R, f.rms,
-                     f.envelope, f.coverage);
       if (score > best_score) {
         best_score = score;
         best = f;
@@ -599,7 +595,7 @@ std::string report_text(const MeshReport& r) {
       line("                   cylinder fit RMS " + fmt("%.2g", 100 * r.axis.fit_rms_rel) + " % of the radius; roundness " +
            fmt("%.3f", r.axis.envelope_ratio) + "  -- confirm before a run");
   } else if (!r.axis.why_not.empty()) {
-    line("  rotation axis    none: " + r.axis.why_not);
+    line("  rotation axis    none -- " + r.axis.why_not);
   }
   const auto& s = r.screw;
   if (s.is_screw) {

@@ -1,9 +1,9 @@
 // make_step_sample: builds a small screw solid with OpenCASCADE (a cylinder
 // fused with a rectangular flight profile swept along a helix) and writes it
 // as STEP AP214 in millimetres; with a second argument it also writes the
-// tessellated STL (millimetres, from augur's own STEP import).  The committed
-// assets/screw_sample.step and .stl come from:
-//   make_step_sample assets/screw_sample.step assets/screw_sample.stl
+// tessellated STL (millimetres, from augur's own STEP import), with a third the
+// same solid as IGES (millimetres).  The committed assets come from:
+//   make_step_sample assets/screw_sample.step assets/screw_sample.stl assets/screw_sample.igs
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
@@ -15,6 +15,8 @@
 #include <Geom2d_TrimmedCurve.hxx>
 #include <Geom_CylindricalSurface.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <IGESControl_Controller.hxx>
+#include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
 #include <STEPControl_Writer.hxx>
 #include <TopoDS.hxx>
@@ -32,7 +34,7 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: make_step_sample OUT.step [OUT.stl]\n");
+    std::fprintf(stderr, "usage: make_step_sample OUT.step [OUT.stl [OUT.igs]]\n");
     return 2;
   }
   // the sample screw, millimetres: right-handed, one start
@@ -85,6 +87,17 @@ int main(int argc, char** argv) {
     m.scale(1000.0);  // the STL in millimetres, like CAD exports usually are
     augur::geometry::write_stl(m, argv[2], "augur make_step_sample, millimetres");
     std::printf("%s: %zu triangles (millimetres)\n", argv[2], m.num_triangles());
+  }
+  if (argc > 3) {
+    IGESControl_Controller::Init();
+    IGESControl_Writer iw("MM", 1);  // B-rep faces
+    iw.AddShape(fuse.Shape());
+    iw.ComputeModel();
+    if (!iw.Write(argv[3])) {
+      std::fprintf(stderr, "make_step_sample: cannot write %s\n", argv[3]);
+      return 1;
+    }
+    std::printf("%s: the same solid as IGES (millimetres)\n", argv[3]);
   }
   return 0;
 }

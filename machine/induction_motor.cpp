@@ -57,6 +57,7 @@ void validate(const InductionMotorCircuit& m) {
   require_positive(part, "P_rated_W", m.P_rated_W, true);
   require_positive(part, "Rs_ohm", m.Rs_ohm, true);
   require_positive(part, "Rr_ohm", m.Rr_ohm);
+  require_positive(part, "deep_bar_factor", m.deep_bar_factor, true);
   require_positive(part, "Lls_H (= Ls - Lm)", m.Lls_H, true);
   require_positive(part, "Llr_H (= Lr - Lm)", m.Llr_H, true);
   require_positive(part, "Lm_H", m.Lm_H);
@@ -87,7 +88,7 @@ InductionOperatingPoint induction_at_slip(const InductionMotorCircuit& m, const 
     ir = 0;
     e = is * zm;
   } else {
-    const cplx zr(m.Rr_ohm / slip, w_e * m.Llr_H);
+    const cplx zr(rotor_resistance_ohm(m, slip * supply.f_Hz) / slip, w_e * m.Llr_H);
     is = U / (zs + zm * zr / (zm + zr));
     ir = is * zm / (zm + zr);
     e = ir * zr;
@@ -97,7 +98,7 @@ InductionOperatingPoint induction_at_slip(const InductionMotorCircuit& m, const 
   op.Q_reactive_var = s_in.imag();
   op.P_stator_copper_W = 3 * std::norm(is) * m.Rs_ohm;
   op.P_core_W = std::isfinite(m.R_fe_ohm) ? 3 * std::norm(e) / m.R_fe_ohm : 0.0;
-  op.P_rotor_copper_W = 3 * std::norm(ir) * m.Rr_ohm;
+  op.P_rotor_copper_W = 3 * std::norm(ir) * rotor_resistance_ohm(m, slip * supply.f_Hz);
   op.P_airgap_W = slip == 0 ? 0.0 : op.P_rotor_copper_W / slip;
   op.torque_Nm = op.P_airgap_W / op.omega_sync_rad_s;
   op.P_mechanical_W = op.torque_Nm * op.omega_rad_s;
@@ -122,9 +123,38 @@ InductionOperatingPoint induction_operating_point(const InductionMotorCircuit& m
   return op;
 }
 
+double rotor_resistance_ohm(const InductionMotorCircuit& m, double f_rotor_Hz) {
+  return m.Rr_ohm * (1 + m.deep_bar_factor * std::abs(f_rotor_Hz) / m.f_rated_Hz);
+}
+
 Breakdown induction_breakdown(const InductionMotorCircuit& m, const Supply& supply) {
   Breakdown b;
   if (!(supply.V_line_V > 0) || !(supply.f_Hz > 0)) return b;
+  if (m.deep_bar_factor > 0) {
+    // slip-dependent rotor resistance: largest torque on (0, 1] by a log scan and golden section
+    double best = 0, s_best = 1;
+    const int n = 120;
+    for (int k = 0; k <= n; ++k) {
+      const double sl = std::pow(10.0, -4.0 + 4.0 * k / n);
+      const double T = induction_at_slip(m, supply, sl).torque_Nm;
+      if (T > best) {
+        best = T;
+        s_best = sl;
+      }
+    }
+    double lo = std::max(1e-4, s_best / std::pow(10.0, 4.0 / n)), hi = std::min(1.0, s_best * std::pow(10.0, 4.0 / n));
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    for (int it = 0; it < 80; ++it) {
+      const double a = hi - g * (hi - lo), c = lo + g * (hi - lo);
+      if (induction_at_slip(m, supply, a).torque_Nm > induction_at_slip(m, supply, c).torque_Nm)
+        hi = c;
+      else
+        lo = a;
+    }
+    b.slip = 0.5 * (lo + hi);
+    b.torque_Nm = induction_at_slip(m, supply, b.slip).torque_Nm;
+    return b;
+  }
   double U = 0, line_factor = 1;
   phase_voltage(supply, U, line_factor);
   const double w_e = 2 * kPi * supply.f_Hz;

@@ -10,6 +10,11 @@
 //   I_s = U/Z,  I_r = I_s Z_m/(Z_m + Z_r),  E = I_r Z_r (air-gap voltage)
 //   P_el = 3 Re(U I_s*),  P_cu,s = 3|I_s|² Rs,  P_fe = 3|E|²/R_fe,  P_ag = 3|I_r|² Rr/s
 //   T = P_ag/ω_s,  P_cu,r = s P_ag,  P_mech = (1 − s) P_ag = T ω,  cos φ = P_el/(3|U||I_s|)
+//   Deep-bar option (deep_bar_factor α > 0): current displacement raises the rotor resistance
+//   with the rotor frequency f_r = s f:  Rr(f_r) = Rr (1 + α |f_r|/f_rated)  (linear fit of the
+//   skin effect, so a VFD at low frequency gets no starting-torque bonus it would not have);
+//   needed for catalogue motors whose T_LR/T_N is near T_b/T_N with a small rated slip.
+//   Breakdown is then found numerically (log scan + golden section on (0, 1]).
 //   so P_el = P_cu,s + P_fe + P_cu,r + P_mech exactly, at every slip (motoring, generating
 //   s < 0, plugging s > 1).  At s = 0 the rotor branch is open (T = 0).
 //   Breakdown from the Thevenin equivalent seen by the rotor branch (exact for this circuit):
@@ -41,6 +46,7 @@ struct InductionMotorCircuit {
   double Llr_H = 0;                // rotor leakage inductance (referred)
   double Lm_H = 0;                 // magnetising inductance
   double R_fe_ohm = std::numeric_limits<double>::infinity();  // core-loss resistance ∥ Lm (inf: off)
+  double deep_bar_factor = 0;      // α: Rr(f_r) = Rr (1 + α |f_r|/f_rated), f_r = s f (0: single cage)
   double J_rotor_kg_m2 = 0;        // rotor inertia (for the multibody; not used by the circuit)
 };
 
@@ -92,6 +98,8 @@ struct Breakdown {
   double torque_Nm = 0;
 };
 Breakdown induction_breakdown(const InductionMotorCircuit& m, const Supply& supply);
+// Rotor resistance at rotor frequency f_r = s f (deep-bar current displacement; Rr when α = 0).
+double rotor_resistance_ohm(const InductionMotorCircuit& m, double f_rotor_Hz);
 
 // The usual figures at rated voltage and frequency; rated slip is where the shaft power
 // T ω equals P_rated (no friction and windage in the circuit: those are the bearing parts).

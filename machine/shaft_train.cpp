@@ -104,6 +104,44 @@ ShaftTrain::ShaftTrain(ShaftTrain&&) noexcept = default;
 ShaftTrain& ShaftTrain::operator=(ShaftTrain&&) noexcept = default;
 
 void ShaftTrain::step(double dt, double motor_torque_Nm, double load_torque_Nm) { impl_->step(dt, motor_torque_Nm, load_torque_Nm); }
+double ShaftTrain::step_at_speed(double dt, double target, double load_torque_Nm) {
+  // Every other torque on the rotor is explicit in the speeds at the start of
+  // the step, so the rotor's speed change is linear in the motor torque:
+  // probe the other torques with a zero-motor-torque evaluation.
+  Impl& I = *impl_;
+  const double wr = I.qd(Impl::kRotor), ws = I.qd(Impl::kScrew);
+  const double Tc = I.coupling_torque();
+  const double w_out = wr / I.N();
+  const double eta = I.p.gear.enabled ? I.p.gear.efficiency : 1.0;
+  const double T_in = Tc * w_out >= 0 ? Tc / (I.N() * eta) : Tc * eta / I.N();
+  const double others = -T_in - I.p.rotor_bearing.torque(wr);
+  const double Tm = I.p.rotor_inertia_kg_m2 * (target - wr) / dt - others;
+  (void)ws;
+  I.step(dt, Tm, load_torque_Nm);
+  return Tm;
+}
+
+std::vector<double> ShaftTrain::save() const {
+  const Impl& I = *impl_;
+  const ShaftTrainEnergy& e = I.e;
+  return {I.q(Impl::kRotor), I.qd(Impl::kRotor), I.q(Impl::kScrew), I.qd(Impl::kScrew),
+          e.motor_work_J, e.load_work_J, e.gear_loss_J, e.bearing_loss_J, e.coupling_damping_loss_J};
+}
+
+void ShaftTrain::load(const std::vector<double>& v) {
+  if (v.size() != 9) throw std::invalid_argument("drive-train state: expected 9 numbers, got " + std::to_string(v.size()));
+  Impl& I = *impl_;
+  I.body->setJointPos(Impl::kRotor, v[0]);
+  I.body->setJointVel(Impl::kRotor, v[1]);
+  I.body->setJointPos(Impl::kScrew, v[2]);
+  I.body->setJointVel(Impl::kScrew, v[3]);
+  I.e.motor_work_J = v[4];
+  I.e.load_work_J = v[5];
+  I.e.gear_loss_J = v[6];
+  I.e.bearing_loss_J = v[7];
+  I.e.coupling_damping_loss_J = v[8];
+}
+
 void ShaftTrain::set_speed(double w) {
   impl_->body->setJointVel(Impl::kScrew, w);
   impl_->body->setJointVel(Impl::kRotor, w * impl_->N());

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 namespace augur::machine {
 
@@ -66,8 +67,15 @@ class ShaftTrain {
   // Advances by dt (one Bullet step).  motor_torque_Nm acts on the rotor,
   // load_torque_Nm on the screw about its axis (from the DEM).
   void step(double dt, double motor_torque_Nm, double load_torque_Nm);
+  // Ideal speed source: applies the motor torque that brings the rotor to
+  // rotor_speed_rad_s exactly at the end of the step; returns that torque.
+  double step_at_speed(double dt, double rotor_speed_rad_s, double load_torque_Nm);
   // Sets both speeds consistently (screw speed omega_s, rotor N omega_s), coupling relaxed.
   void set_speed(double screw_omega_rad_s);
+
+  // Everything that evolves, as numbers (checkpoints): joint angles and speeds, energy integrals.
+  std::vector<double> save() const;
+  void load(const std::vector<double>& v);  // throws std::invalid_argument on a wrong size
 
   double rotor_angle_rad() const;
   double rotor_speed_rad_s() const;

@@ -243,3 +243,54 @@ TEST(Conservation, AngularMomentumTwoSphereObliqueCollision) {
   EXPECT_GT(norm(P.omega[i] - Vec3{50, -120, 300}), 10.0);
   EXPECT_LT(norm(L - L0) / scale0, 1e-12);
 }
+
+// The force loop split over threads (side buffers for partners owned by
+// another thread) gives the forces and torques of the serial loop, to
+// round-off (1e-12 of the largest force; measured: bitwise equal), for 2, 3
+// and 4 threads: the same state restored into fresh simulations, one refresh
+// each.  With walls (closed box), friction and EPSD rolling.  (A refresh is
+// not idempotent with dashpots: the Coulomb cap re-applied to spring +
+// dashpot turns a sliding force towards -v_t, an O(dt)-like change, so both
+// sides start from the same restored state.)
+TEST(Conservation, ThreadedForcesEqualSerial) {
+  ContactModelSpec spec;
+  spec.rolling = "epsd";
+  Interaction in;
+  in.restitution = 0.5;
+  in.friction = 0.5;
+  in.rolling_friction = 0.1;
+  const double L = 6 * 2 * kR * std::cbrt(4.0 / 3.0 * 3.14159265358979 / 8 / 0.3);
+  Simulation s = make_gas(spec, in, 6, L, 1.0, true, gas_contact_time(2.0) / 50);
+  s.run(3000);
+  // the serial reference: the same state restored into a fresh simulation
+  Simulation s1(s.model(), 7);
+  s1.restore(s.state());
+  s1.refresh_forces();
+  const auto& P0 = s1.state().particles;
+  double fscale = 0, tscale = 0;
+  for (std::size_t i = 0; i < P0.size(); ++i) {
+    fscale = std::max(fscale, norm(P0.f[i]));
+    tscale = std::max(tscale, norm(P0.torque[i]));
+  }
+  ASSERT_GT(s1.report().pair_contacts, 20);
+  for (const int threads : {2, 3, 4}) {
+    Simulation t(s.model(), 7);
+    t.restore(s.state());
+    t.set_threads(threads);
+    t.refresh_forces();
+    const auto& P = t.state().particles;
+    ASSERT_EQ(P.size(), P0.size());
+    double df = 0, dtq = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const std::size_t j = index_of(s1, P.id[i]);
+      df = std::max(df, norm(P.f[i] - P0.f[j]));
+      dtq = std::max(dtq, norm(P.torque[i] - P0.torque[j]));
+    }
+    std::printf("%d threads: max |df| / max|f| = %.2e, max |dt| / max|t| = %.2e (%lld pair contacts)\n", threads,
+                df / fscale, dtq / tscale, static_cast<long long>(t.report().pair_contacts));
+    EXPECT_EQ(t.report().pair_contacts, s1.report().pair_contacts);
+    EXPECT_EQ(t.report().wall_contacts, s1.report().wall_contacts);
+    EXPECT_LT(df, 1e-12 * fscale) << threads;
+    EXPECT_LT(dtq, 1e-12 * tscale) << threads;
+  }
+}

@@ -64,7 +64,8 @@ TEST(ShaftCoupling, FreeDrumConservesAngularMomentum) {
   cp.axis_point_m = {0, 0, 0};
   cp.axis = {0, 0, 1};
   cp.interval_steps = 10;
-  coupling::ShaftCoupling c(sim, train, cp, [](double, double) { return 0.0; });
+  coupling::ShaftCoupling c(sim, train, cp, {[](double, double) { return 0.0; }, {}});
+  c.begin();
 
   auto total = [&] {
     return particle_Lz(sim) + tp.rotor_inertia_kg_m2 * train.rotor_speed_rad_s() + tp.screw_inertia_kg_m2 * train.screw_speed_rad_s();

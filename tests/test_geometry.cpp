@@ -294,12 +294,17 @@ TEST(Geometry, FishFeederAugerIsMeasured) {
     r.push_back(line_dist(v, p0, x));
     rmax = std::max(rmax, r.back());
   }
-  std::vector<double> tip, shaft;
+  // tip: median radius of the outermost vertices; shaft: the most frequent vertex radius
+  // (25 um bins) between 4 and 6 mm in the middle part (the flight roots have fillets above it)
+  std::vector<double> tip;
+  std::vector<int> hist(80, 0);
   for (std::size_t i = 0; i < r.size(); ++i) {
     if (r[i] > 0.97 * rmax) tip.push_back(r[i]);
-    if (std::fabs(m.vertices()[i].x) < 0.025 && r[i] > 0.0045 && r[i] < 0.0055) shaft.push_back(r[i]);
+    if (std::fabs(m.vertices()[i].x) < 0.025 && r[i] > 0.004 && r[i] < 0.006)
+      ++hist[static_cast<std::size_t>((r[i] - 0.004) / 25e-6)];
   }
-  const double D_true = 2 * median_of(tip), d_true = 2 * median_of(shaft);
+  const double D_true = 2 * median_of(tip);
+  const double d_true = 2 * (0.004 + 25e-6 * (0.5 + static_cast<double>(std::max_element(hist.begin(), hist.end()) - hist.begin())));
   std::vector<double> gaps;
   for (int k = 0; k < 8; ++k) {
     const double a = 2 * std::numbers::pi * k / 8;
@@ -319,12 +324,32 @@ TEST(Geometry, FishFeederAugerIsMeasured) {
               1e3 * s.pitch_m, 1e3 * s.length_m, 1e3 * (a.point_m.y - a.point_m.x * a.direction.y / a.direction.x),
               1e3 * (a.point_m.z - a.point_m.x * a.direction.z / a.direction.x),
               std::acos(std::fabs(a.direction.x)) * 180 / std::numbers::pi);
-  // the axis: within 0.5 degree of x and within 1 % of the diameter of the nominal line along its length
+  // The axis: the nominal description (along x through y = 0, z = 10.7 mm) is rounded; the
+  // flight tips lie on a cylinder tilted about 0.27 degree from x.  Required: within 0.5 degree
+  // of x, within 2 % of the diameter of the nominal line over the whole length, and the tip
+  // vertices at least as round about the reported axis as about the nominal one.
   EXPECT_LT(std::acos(std::fabs(a.direction.x)), 0.5 * std::numbers::pi / 180);
   for (const double xe : {-0.04, 0.0, 0.04}) {
     const Vec3 q = a.point_m + ((xe - a.point_m.x) / a.direction.x) * a.direction;
-    EXPECT_LT(line_dist(q, p0, x), 0.01 * D_true) << "at x = " << xe;
+    EXPECT_LT(line_dist(q, p0, x), 0.02 * D_true) << "at x = " << xe;
   }
+  double s_nom = 0, s_rep = 0, m_nom = 0, m_rep = 0;
+  std::size_t n_tip = 0;
+  for (const auto& v : m.vertices())
+    if (line_dist(v, p0, x) > 0.97 * rmax) {
+      const double rn = line_dist(v, p0, x), rr = line_dist(v, a.point_m, a.direction);
+      m_nom += rn;
+      s_nom += rn * rn;
+      m_rep += rr;
+      s_rep += rr * rr;
+      ++n_tip;
+    }
+  const double nn = static_cast<double>(n_tip);
+  const double sd_nom = std::sqrt(s_nom / nn - (m_nom / nn) * (m_nom / nn)),
+               sd_rep = std::sqrt(s_rep / nn - (m_rep / nn) * (m_rep / nn));
+  std::printf("  tip radius spread: %.1f um about the nominal axis, %.1f um about the reported one\n", 1e6 * sd_nom,
+              1e6 * sd_rep);
+  EXPECT_LE(sd_rep, sd_nom);
   EXPECT_LT(rel(s.outer_diameter_m, D_true), 0.01);
   EXPECT_LT(rel(s.shaft_diameter_m, d_true), 0.01);
   EXPECT_LT(rel(s.pitch_m, pitch_true), 0.01);
