@@ -58,6 +58,7 @@ void validate(const InductionMotorCircuit& m) {
   require_positive(part, "Rs_ohm", m.Rs_ohm, true);
   require_positive(part, "Rr_ohm", m.Rr_ohm);
   require_positive(part, "deep_bar_factor", m.deep_bar_factor, true);
+  require_positive(part, "deep_bar_exponent", m.deep_bar_exponent);
   require_positive(part, "Lls_H (= Ls - Lm)", m.Lls_H, true);
   require_positive(part, "Llr_H (= Lr - Lm)", m.Llr_H, true);
   require_positive(part, "Lm_H", m.Lm_H);
@@ -124,7 +125,8 @@ InductionOperatingPoint induction_operating_point(const InductionMotorCircuit& m
 }
 
 double rotor_resistance_ohm(const InductionMotorCircuit& m, double f_rotor_Hz) {
-  return m.Rr_ohm * (1 + m.deep_bar_factor * std::abs(f_rotor_Hz) / m.f_rated_Hz);
+  if (m.deep_bar_factor == 0) return m.Rr_ohm;
+  return m.Rr_ohm * (1 + m.deep_bar_factor * std::pow(std::abs(f_rotor_Hz) / m.f_rated_Hz, m.deep_bar_exponent));
 }
 
 Breakdown induction_breakdown(const InductionMotorCircuit& m, const Supply& supply) {

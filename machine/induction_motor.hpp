@@ -46,7 +46,8 @@ struct InductionMotorCircuit {
   double Llr_H = 0;                // rotor leakage inductance (referred)
   double Lm_H = 0;                 // magnetising inductance
   double R_fe_ohm = std::numeric_limits<double>::infinity();  // core-loss resistance ∥ Lm (inf: off)
-  double deep_bar_factor = 0;      // α: Rr(f_r) = Rr (1 + α |f_r|/f_rated), f_r = s f (0: single cage)
+  double deep_bar_factor = 0;      // α: Rr(f_r) = Rr (1 + α (|f_r|/f_rated)^q), f_r = s f (0: single cage)
+  double deep_bar_exponent = 3;    // q
   double J_rotor_kg_m2 = 0;        // rotor inertia (for the multibody; not used by the circuit)
 };
 

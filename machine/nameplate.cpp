@@ -34,24 +34,40 @@ struct Problem {
   double s_N = 0, T_N = 0, w_e = 0;
   std::vector<Figure> figures;
   std::vector<double> targets;
-  bool fit_core = false;  // R_fe is an unknown
-  int n_unknowns() const { return fit_core ? 5 : 4; }
+  bool fit_core = false;  // R_fe is an unknown (else infinite)
+  bool deep_bar = false;  // α is an unknown (else 0)
+  bool tie_rs = false;    // Rs = Rr (too few figures to fit both with α)
+  // full parameter vector: ln Rs, ln Rr, ln X_l, ln X_m, ln R_fe, ln α; the solver moves `free`
+  std::vector<double> full = std::vector<double>(6, 0.0);
+  std::vector<std::size_t> free;
+  std::vector<double> expand(const std::vector<double>& x) const {
+    std::vector<double> f = full;
+    for (std::size_t i = 0; i < free.size(); ++i) f[free[i]] = x[i];
+    return f;
+  }
+  std::vector<double> free_part() const {
+    std::vector<double> x;
+    for (std::size_t i : free) x.push_back(full[i]);
+    return x;
+  }
 };
 
-InductionMotorCircuit circuit_of(const Problem& p, const std::vector<double>& x) {
+InductionMotorCircuit circuit_of(const Problem& p, const std::vector<double>& xfree) {
+  const std::vector<double> x = p.expand(xfree);
   InductionMotorCircuit m;
   m.poles = p.np.poles;
   m.f_rated_Hz = p.np.f_Hz;
   m.V_line_rated_V = p.np.V_line_V;
   m.P_rated_W = p.np.P_rated_W;
   m.J_rotor_kg_m2 = p.np.J_rotor_kg_m2;
-  m.Rs_ohm = std::exp(x[0]);
+  m.Rs_ohm = std::exp(p.tie_rs ? x[1] : x[0]);
   m.Rr_ohm = std::exp(x[1]);
   const double xl = std::exp(x[2]);
   m.Lls_H = p.np.leakage_split * xl / p.w_e;
   m.Llr_H = (1 - p.np.leakage_split) * xl / p.w_e;
   m.Lm_H = std::exp(x[3]) / p.w_e;
   if (p.fit_core) m.R_fe_ohm = std::exp(x[4]);
+  if (p.deep_bar) m.deep_bar_factor = std::exp(x[5]);
   return m;
 }
 
@@ -265,22 +281,56 @@ NameplateFit fit_induction_nameplate(const InductionNameplate& np) {
   if (I_N > 0) Im = std::sqrt(std::max(I_N * I_N - Ir * Ir, 0.09 * I_N * I_N));
   else Im = Ir * std::tan(std::acos(np.power_factor));
   const double xm = U / std::max(Im, 1e-6 * Ir);
-  std::vector<double> x = {std::log(0.5 * rr), std::log(rr), std::log(xl), std::log(xm)};
-  if (p.fit_core) x.push_back(std::log(30 * xm));
+  p.full = {std::log(0.5 * rr), std::log(rr), std::log(xl), std::log(xm), std::log(30 * xm), 0.0};
+  p.free = {0, 1, 2, 3};
+  if (p.fit_core) p.free.push_back(4);
 
   NameplateFit fit;
-  fit.iterations = levenberg_marquardt(p, x);
-  fit.circuit = circuit_of(p, x);
-  const std::vector<double> got = model_figures(p, x);
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    fit.residuals.push_back({figure_name(p.figures[i]), p.targets[i], got[i]});
-    fit.max_relative_residual = std::max(fit.max_relative_residual, std::abs(got[i] / p.targets[i] - 1));
+  auto solve = [&]() {
+    std::vector<double> x = p.free_part();
+    fit.iterations += levenberg_marquardt(p, x);
+    fit.circuit = circuit_of(p, x);
+    const std::vector<double> got = model_figures(p, x);
+    fit.residuals.clear();
+    fit.max_relative_residual = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      fit.residuals.push_back({figure_name(p.figures[i]), p.targets[i], got[i]});
+      fit.max_relative_residual = std::max(fit.max_relative_residual, std::abs(got[i] / p.targets[i] - 1));
+    }
+  };
+  solve();
+  if (!(fit.max_relative_residual <= np.tolerance) && np.allow_deep_bar) {
+    // single cage cannot: let the rotor resistance rise with rotor frequency (deep bar)
+    NameplateFit single = fit;
+    const std::size_t m = p.targets.size();
+    p.deep_bar = true;
+    p.tie_rs = m < 5;
+    p.free = {1, 2, 3, 5};
+    if (!p.tie_rs) p.free.push_back(0);
+    if (p.fit_core && m >= 6) p.free.push_back(4);
+    else p.fit_core = false;
+    const std::vector<double> start = p.full;
+    NameplateFit best = single;
+    for (double a0 : {0.5, 2.0, 8.0})
+      for (double r0 : {1.0, 0.5, 0.2}) {  // a few starts: the deep-bar problem has local minima
+        p.full = start;
+        p.full[5] = std::log(a0);
+        p.full[1] = std::log(r0 * rr);
+        p.full[0] = std::log(r0 * rr);
+        fit.iterations = 0;
+        solve();
+        fit.deep_bar = true;
+        if (fit.max_relative_residual < best.max_relative_residual) best = fit;
+        if (best.max_relative_residual <= 1e-9) break;
+      }
+    fit = best;  // the better of single cage and deep bar
   }
   const Breakdown b = induction_breakdown(fit.circuit, rated_supply(fit.circuit));
   const bool stable = b.slip > p.s_N;
   if (!(fit.max_relative_residual <= np.tolerance) || !stable) {
     std::ostringstream os;
-    os << kPart << ": no single-cage equivalent circuit reproduces these figures (largest relative residual "
+    os << kPart << ": no " << (np.allow_deep_bar ? "single-cage or deep-bar " : "single-cage ")
+       << "equivalent circuit reproduces these figures (largest relative residual "
        << fit.max_relative_residual << ", tolerance " << np.tolerance << (stable ? "" : ", rated point beyond breakdown")
        << "):";
     for (const auto& r : fit.residuals) os << "\n  " << r.figure << ": nameplate " << r.target << ", circuit " << r.fitted;

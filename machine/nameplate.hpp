@@ -42,6 +42,7 @@ struct InductionNameplate {
   double J_rotor_kg_m2 = 0;
   double leakage_split = 0.5;      // Xls/(Xls + Xlr)
   double tolerance = 1e-3;         // largest accepted relative residual
+  bool allow_deep_bar = true;      // if the single cage fails, fit the deep-bar rotor (α > 0)
 };
 
 struct NameplateResidual {
@@ -55,6 +56,7 @@ struct NameplateFit {
   std::vector<NameplateResidual> residuals;
   double max_relative_residual = 0;
   int iterations = 0;
+  bool deep_bar = false;           // the deep-bar circuit was needed (circuit.deep_bar_factor > 0)
 };
 
 void validate(const InductionNameplate& np);  // throws DriveError with the inconsistency

@@ -10,10 +10,13 @@
 // Rigid plane (tests 2-6): the wall gets a material with E = 1e30 Pa, so
 // E* = E/(1-v^2) and G* = G/(2-v) of the sphere alone (relative error 1e-19),
 // which is what the Hertz summary table assumes for test 2.
+//
+// Also: contact history (tangential springs, sphere-sphere and sphere-wall)
+// is invariant under list rebuilds, particle insertions and reordering.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>

@@ -363,7 +363,8 @@ TEST(Geometry, FishFeederAugerIsMeasured) {
 // assets/screw_sample.step is built by geometry/make_step_sample.cpp (OpenCASCADE:
 // cylinder fused with a swept rectangular flight; R 20 mm, shaft 8 mm, pitch 30 mm,
 // flight 4 mm, length 100 mm, right-handed); assets/screw_sample.stl is its
-// tessellation in millimetres.  Both must give the same inspection, and the truth.
+// tessellation in millimetres, assets/screw_sample.igs the same solid as IGES.  All
+// must give the same inspection, and the truth.
 TEST(Geometry, StepAndItsStlAgree) {
   const std::string step = kSrc + "/assets/screw_sample.step", stl = kSrc + "/assets/screw_sample.stl";
   const TriMesh ms = g::load_cad(step, g::CadOptions{});  // STEP: units from the file
@@ -392,6 +393,16 @@ TEST(Geometry, StepAndItsStlAgree) {
   EXPECT_LT(rel(a.screw.flight_thickness_m, 0.004), 0.02);
   EXPECT_EQ(a.screw.starts, 1);
   EXPECT_EQ(a.screw.hand, g::Hand::right);
+  // the same solid written as IGES
+  const g::MeshReport c = g::inspect(g::load_cad(kSrc + "/assets/screw_sample.igs", g::CadOptions{}));
+  ASSERT_TRUE(c.screw.is_screw);
+  EXPECT_TRUE(same(c.screw.outer_diameter_m, a.screw.outer_diameter_m));
+  EXPECT_TRUE(same(c.screw.shaft_diameter_m, a.screw.shaft_diameter_m));
+  EXPECT_TRUE(same(c.screw.pitch_m, a.screw.pitch_m));
+  EXPECT_TRUE(same(c.screw.length_m, a.screw.length_m));
+  EXPECT_EQ(c.screw.starts, 1);
+  EXPECT_EQ(c.screw.hand, g::Hand::right);
+  EXPECT_EQ(c.open_edges, 0);
 }
 
 // Tessellation follows the particle size: a smaller particle gives a finer STEP mesh.

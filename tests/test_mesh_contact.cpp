@@ -7,7 +7,9 @@
 //  * A sphere rolling across a finely triangulated floor sees no bumps: the
 //    normal force stays within 0.5 % of m g and there is one contact at all times.
 //  * A sphere touching two or three non-coplanar patches (V-groove, box corner)
-//    gets one contact per patch, and a sphere on a convex ridge/corner one.
+//    gets one contact per patch, and a sphere on a flat patch exactly one.
+//  * Periodic domains: a floor (analytic plane, or a mesh spanning the
+//    period) gives one contact across the periodic seams.
 #include <gtest/gtest.h>
 
 #include <array>

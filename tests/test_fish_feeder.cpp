@@ -1,0 +1,120 @@
+// A DEM run of the third-party fish-feeder auger (issue #3).
+//
+// The auger STL (millimetres, Meshmixer) is imported, its rotation axis is
+// detected by `inspect` (not assumed), and it turns at a prescribed speed as a
+// rotating mesh wall inside a U-trough housing generated around that axis
+// (radial clearance 0.6 mm, a hopper above the inlet, an outlet in the bottom
+// at the far end).  The supplied fish_feeder_body.stl is a printable part in
+// its own print frame (not placed round the auger), so the run uses the
+// generated housing; see docs/geometry.md.  A free-flowing material (2 mm
+// beads, friction 0.3) falls from the hopper onto the flights; the test asserts
+// that material is discharged through the outlet, that the mass ledger closes,
+// and that the auger needs a positive drive torque about its axis.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "dem/simulation.hpp"
+#include "geometry/inspect.hpp"
+#include "geometry/mesh_io.hpp"
+#include "geometry/screw.hpp"
+
+namespace g = augur::geometry;
+using namespace augur::dem;
+using augur::Vec3;
+
+TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/../shared/cad/fish_feeder_auger.stl";
+  const double d_p = 0.002;
+  auto auger = std::make_shared<TriMesh>(g::load_cad(file, 1e-3));
+  const g::MeshReport rep = g::inspect(*auger, {.particle_diameter_m = d_p, .axis = {}, .find_axis = true});
+  ASSERT_TRUE(rep.axis.found && rep.screw.is_screw);
+  const Vec3 d = rep.axis.axis.direction;  // about +x
+  const Vec3 p0 = rep.axis.axis.point_m;   // on the axis at the x = -40 mm end
+  ASSERT_GT(d.x, 0.99);
+
+  g::HousingParams h;
+  h.shape = g::HousingParams::Shape::trough;
+  h.screw_outer_diameter_m = rep.screw.outer_diameter_m;
+  h.clearance_m = 0.0006;
+  h.wall_thickness_m = 0.001;
+  h.length_m = rep.screw.length_m + 0.001;
+  h.axis_point_m = p0 - 0.0005 * d;
+  h.axis = d;
+  h.up = {0, 0, 1};
+  h.inlet_start_m = 0.004;
+  h.inlet_length_m = 0.02;
+  h.inlet_width_m = 0.016;
+  h.outlet_length_m = 0.022;
+  h.outlet_width_m = 0.016;
+  h.hopper_height_m = 0.03;
+  h.target_edge_m = d_p;
+  auto housing = std::make_shared<TriMesh>(g::make_housing(h));
+  ASSERT_TRUE(housing->issues().empty());
+  const double Ri = 0.5 * h.screw_outer_diameter_m + h.clearance_m;
+
+  Model m;
+  Interaction in;
+  in.friction = 0.3;
+  in.restitution = 0.3;
+  m.materials.add(Material{"pellets", 1e6, 0.3, 1000}, in);
+  m.materials.add(Material{"pla", 1e6, 0.3, 1250}, in);
+  m.materials.set_all_interactions(in);
+  m.dt_s = 2e-5;
+  m.max_radius_m = 0.5 * d_p;
+  m.domain.lo = {-0.05, -0.03, -0.04};
+  m.domain.hi = {0.05, 0.03, 0.08};
+  const double omega = 4 * 2 * std::numbers::pi;  // 4 rev/s; left-handed flight -> conveys towards +x
+  Wall wa = Wall::from_mesh("auger", auger, 1);
+  wa.motion.kind = WallMotion::Kind::rotate;
+  wa.motion.axis_point_m = p0;
+  wa.motion.axis = d;
+  wa.motion.omega_rad_s = omega;
+  wa.moment_point = p0;
+  m.walls.push_back(wa);
+  m.walls.push_back(Wall::from_mesh("housing", housing, 1));
+  // discharge: below the outlet opening, outside the housing
+  const double x_out1 = h.axis_point_m.x + h.length_m - 0.25 * h.screw_outer_diameter_m;
+  const double z_bottom = p0.z - Ri - h.wall_thickness_m;
+  m.outlets.push_back(Outlet{"outlet", Region::box({x_out1 - 0.024, -0.02, -0.035}, {x_out1 + 0.002, 0.02, z_bottom - 0.001})});
+
+  Simulation sim(m, 7);
+  // the hopper's inside: inlet footprint, from the cover up
+  const double x_in0 = h.axis_point_m.x + h.inlet_start_m;
+  const double z_cover = p0.z + Ri + h.wall_thickness_m;
+  Fill f;
+  f.name = "hopper";
+  f.region = Region::box({x_in0 + 0.0005, -0.0075, z_cover + 0.002}, {x_in0 + 0.0195, 0.0075, z_cover + 0.029});
+  f.count = 500;
+  f.size.kind = SizeDistribution::Kind::fixed;
+  f.size.diameter_m = d_p;
+  sim.fill(f);
+  const double m0 = sim.particle_mass_kg();
+
+  const double t_end = 1.0;
+  const auto steps = static_cast<std::int64_t>(t_end / m.dt_s);
+  double torque_sum = 0;
+  std::int64_t torque_n = 0;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    sim.step();
+    if (sim.state().time_s > 0.3) {
+      torque_sum += -dot(sim.report().wall_loads[0].torque_Nm, d);  // drive torque = -(load about +axis)
+      ++torque_n;
+    }
+  }
+  const auto& L = sim.state().ledger;
+  const double drive = torque_sum / static_cast<double>(torque_n);
+  std::printf("  %lld steps; inserted %.4g g, discharged %.4g g (%lld particles), lost %lld, present %.4g g; "
+              "mean drive torque after 0.3 s %.3g N m\n",
+              static_cast<long long>(steps), 1e3 * L.inserted_kg, 1e3 * L.discharged_kg,
+              static_cast<long long>(L.discharged), static_cast<long long>(L.lost), 1e3 * sim.particle_mass_kg(),
+              drive);
+  EXPECT_NEAR(L.inserted_kg, m0, 1e-12);
+  EXPECT_NEAR(L.inserted_kg, sim.particle_mass_kg() + L.discharged_kg + L.lost_kg, 1e-9 * L.inserted_kg);
+  EXPECT_GT(L.discharged, 20) << "material must leave through the outlet";
+  EXPECT_LT(L.lost, 5) << "particles escaped the housing";
+  EXPECT_GT(drive, 0) << "the bed must resist the auger's rotation";
+}
