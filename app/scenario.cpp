@@ -17,6 +17,8 @@
 
 #include "dem/contact/registry.hpp"
 #include "dem/trimesh.hpp"
+#include "geometry/mesh_io.hpp"
+#include "geometry/screw.hpp"
 
 namespace augur::app {
 namespace {
@@ -330,7 +332,7 @@ dem::WallMotion read_motion(Obj& w) {
 void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_dir) {
   std::set<std::string> names;
   for (Obj& w : root.list("walls")) {
-    const std::string type = w.choice("type", "", {"plane", "cylinder", "mesh", "box"});
+    const std::string type = w.choice("type", "", {"plane", "cylinder", "mesh", "box", "screw", "housing"});
     const std::string name = w.str("name", "", true);
     if (!names.insert(name).second) w.fail("name", "a wall name not used before");
     const int mat = read_material_ref(w, model.materials);
@@ -363,19 +365,55 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
         wall.extent_lo = e[0];
         wall.extent_hi = e[1];
       }
+    } else if (type == "screw" || type == "housing") {
+      // parametric geometry built at load time (geometry/screw.hpp; keys as in `augur mesh screw --help`)
+      const YAML::Node pn = w.node("params");
+      if (!pn.IsMap()) w.fail("params", "a mapping of " + type + " parameters (see augur mesh " + type + " --help)");
+      std::map<std::string, std::string> kv;
+      for (const auto& e : pn) {
+        std::string v;
+        if (e.second.IsSequence()) {
+          for (std::size_t i = 0; i < e.second.size(); ++i) {
+            const YAML::Node x = e.second[i];
+            v += (i ? "," : "") + (x.IsScalar() ? x.Scalar() : std::string("?"));
+          }
+        } else if (e.second.IsScalar()) {
+          v = e.second.Scalar();
+        } else {
+          w.fail_at(e.second, w.key_path("params." + e.first.as<std::string>("?")), show(e.second), "a number, a word or a list");
+        }
+        kv[e.first.IsScalar() ? e.first.Scalar() : "?"] = v;
+      }
+      auto mesh = std::make_shared<dem::TriMesh>();
+      try {
+        *mesh = type == "screw" ? geometry::make_screw(geometry::screw_params_from_map(kv))
+                                : geometry::make_housing(geometry::housing_params_from_map(kv));
+      } catch (const std::exception& e) {
+        w.fail("params", std::string("valid ") + type + " parameters: " + e.what());
+      }
+      if (!mesh->issues().empty()) w.fail("params", "parameters giving a clean mesh, but: " + mesh->issues().front().what);
+      wall = dem::Wall::from_mesh(name, mesh, mat);
+      wall.moment_point = {};
     } else {
       const std::string file = w.str("file", "", true);
-      const double scale = w.num("unit_scale", "a factor > 0 from file units to metres (e.g. 0.001 for mm); mesh files carry no units", positive);
       std::filesystem::path p(file);
       if (p.is_relative()) p = base_dir / p;
+      const geometry::CadFormat fmt = geometry::cad_format(p.string());
+      geometry::CadOptions cad;
+      const std::string unit_expect = "a factor > 0 from file units to metres (e.g. 0.001 for mm)";
+      if (fmt == geometry::CadFormat::mesh_unitless)
+        cad.unit_scale = w.num("unit_scale", unit_expect + "; STL, OBJ and PLY files carry no units", positive);
+      else
+        cad.unit_scale = w.num("unit_scale", 0.0, unit_expect + " (STEP, IGES, glTF and 3MF carry their own)", positive);
+      cad.linear_deflection_m = w.num("deflection_m", 0.0, "a tessellation tolerance > 0 (m; STEP and IGES)", positive);
       std::error_code ec;
       if (fs_exists(p) && !std::filesystem::is_regular_file(p, ec))
         w.fail("file", "a regular mesh file, but " + p.string() + " is a folder or a device");
       auto mesh = std::make_shared<dem::TriMesh>();
       try {
-        *mesh = dem::load_mesh(p.string(), scale);
+        *mesh = geometry::load_cad(p.string(), cad);
       } catch (const std::exception& e) {
-        w.fail("file", "a readable mesh file (STL, OBJ, PLY, ...): " + std::string(e.what()));
+        w.fail("file", "a readable mesh or CAD file (STL, OBJ, PLY, glTF, 3MF, STEP, IGES): " + std::string(e.what()));
       }
       if (!mesh->issues().empty()) {
         const auto& is = mesh->issues().front();

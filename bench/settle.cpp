@@ -41,7 +41,8 @@ struct Options {
   std::int64_t count = 4096;
   int threads = 2;                   // second Augur run (speed-up); 1 skips it
   std::vector<std::int64_t> n_list{1000, 10000, 100000, 1000000};
-  std::int64_t scaling_steps = 1000;
+  std::int64_t scaling_steps = 1000;  // (a third of it from 5e5 particles on)
+  int repeat = 2;                      // rounds of every run; the fastest counts
   bool skip_lammps = false;
   std::string lmp = "lmp";
   std::string out;
@@ -64,7 +65,8 @@ const char* kHelp =
     "  --count N           particles of the comparison case (4096)\n"
     "  --threads N         thread count of the speed-up run (2; 1 skips it)\n"
     "  --n-list A,B,..     particle counts of the scaling table (1000,10000,100000,1000000; 'none' skips)\n"
-    "  --scaling-steps N   steps timed per scaling run (1000)\n"
+    "  --scaling-steps N   steps timed per scaling run (1000; a third of it from 5e5 particles on)\n"
+    "  --repeat R          rounds of every run (Augur, LAMMPS, each scaling N); the fastest counts (2)\n"
     "  --seed S            random seed of the fill\n"
     "  --skip-lammps       Augur only\n"
     "  --lmp PATH          the LAMMPS binary (lmp)\n"
@@ -112,6 +114,7 @@ int parse(const std::vector<std::string>& args, Options& o) {
     else if (a == "--count") { if (!integer(o.count, 1)) return 2; }
     else if (a == "--threads") { if (!integer(v, 1)) return 2; o.threads = static_cast<int>(v); }
     else if (a == "--scaling-steps") { if (!integer(o.scaling_steps, 1)) return 2; }
+    else if (a == "--repeat") { if (!integer(v, 1)) return 2; o.repeat = static_cast<int>(v); }
     else if (a == "--seed") { if (!integer(v, 0)) return 2; o.seed = static_cast<std::uint64_t>(v); }
     else if (a == "--skip-lammps") o.skip_lammps = true;
     else if (a == "--lmp") { if (!value(o.lmp)) return 2; }
@@ -495,23 +498,52 @@ int settle_command(const std::vector<std::string>& args) {
       fmt("%.3g", c.dt_s * 1e6) + " us, box " + fmt("%.1f", c.side_m() * 1e3) + " x " +
       fmt("%.1f", c.side_m() * 1e3) + " x " + fmt("%.1f", c.height_m * 1e3) + " mm\n\n");
 
+  // each round runs Augur (1 thread), LAMMPS and Augur (N threads) in turn, so
+  // all see the same machine; the fastest time of each phase counts
   Initial ini;
   std::vector<Vec3> bed;
-  PhaseTimes a1;
-  try {
-    a1 = run_augur(c, 1, &ini, &bed);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "augur bench settle: Augur run failed: %s\n", e.what());
-    return 1;
-  }
+  PhaseTimes a1, a2;
   LammpsResult lm;
-  if (!o.skip_lammps) {
-    lm = run_lammps(c, ini, o);
-    if (!lm.ok) {
-      std::fprintf(stderr, "augur bench settle: %s\n", lm.error.c_str());
+  bool same1 = true, same2 = true;  // state hashes of the repeats agree (determinism)
+  auto keep_best = [](PhaseTimes& best, const PhaseTimes& t) {
+    best.dilute_s = std::min(best.dilute_s, t.dilute_s);
+    best.dense_s = std::min(best.dense_s, t.dense_s);
+  };
+  char load0[128] = "";
+  { std::ifstream("/proc/loadavg").getline(load0, sizeof load0); }
+  for (int rep = 0; rep < o.repeat; ++rep) {
+    try {
+      const PhaseTimes t = run_augur(c, 1, rep == 0 ? &ini : nullptr, rep == 0 ? &bed : nullptr);
+      if (rep == 0) a1 = t;
+      else { same1 = same1 && t.hash == a1.hash; keep_best(a1, t); }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "augur bench settle: Augur run failed: %s\n", e.what());
       return 1;
     }
+    if (!o.skip_lammps) {
+      const LammpsResult r = run_lammps(c, ini, o);
+      if (!r.ok) {
+        std::fprintf(stderr, "augur bench settle: %s\n", r.error.c_str());
+        return 1;
+      }
+      if (rep == 0) lm = r;
+      else keep_best(lm.t, r.t);
+    }
+    if (o.threads > 1) {
+      try {
+        const PhaseTimes t = run_augur(c, o.threads, nullptr, nullptr);
+        if (rep == 0) a2 = t;
+        else { same2 = same2 && t.hash == a2.hash; keep_best(a2, t); }
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "augur bench settle: Augur run failed: %s\n", e.what());
+        return 1;
+      }
+    }
   }
+  char load1[128] = "";
+  { std::ifstream("/proc/loadavg").getline(load1, sizeof load1); }
+  out("fastest of " + std::to_string(o.repeat) + " rounds; load average before: " + load0 + ", after: " + load1 +
+      "\n\n");
   out("| code (1 thread) | dilute p-steps/s | dense p-steps/s | solid fraction |\n|---|---:|---:|---:|\n");
   out("| Augur | " + mps(a1.dilute_rate()) + " | " + mps(a1.dense_rate()) + " | " + fmt("%.4f", a1.solid_fraction) +
       " |\n");
@@ -526,7 +558,8 @@ int settle_command(const std::vector<std::string>& args) {
     char hash[32];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(a1.hash));
     out("\nAugur: " + std::to_string(a1.list_builds) + " list builds, " + std::to_string(a1.contacts) +
-        " pair contacts at the end, state hash " + hash + "\n");
+        " pair contacts at the end, state hash " + hash +
+        (o.repeat > 1 ? (same1 ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");
   }
   if (!o.skip_lammps) {
     const double dphi = std::fabs(a1.solid_fraction - lm.t.solid_fraction) / lm.t.solid_fraction;
@@ -535,29 +568,32 @@ int settle_command(const std::vector<std::string>& args) {
   }
 
   if (o.threads > 1) {
-    PhaseTimes a2;
-    try {
-      a2 = run_augur(c, o.threads, nullptr, nullptr);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "augur bench settle: Augur run failed: %s\n", e.what());
-      return 1;
-    }
     out("\n| Augur threads | dilute p-steps/s | dense p-steps/s | solid fraction |\n|---|---:|---:|---:|\n");
     out("| 1 | " + mps(a1.dilute_rate()) + " | " + mps(a1.dense_rate()) + " | " + fmt("%.4f", a1.solid_fraction) + " |\n");
     out("| " + std::to_string(o.threads) + " | " + mps(a2.dilute_rate()) + " | " + mps(a2.dense_rate()) + " | " +
         fmt("%.4f", a2.solid_fraction) + " |\n");
     out("| speed-up | " + fmt("%.2f x", a2.dilute_rate() / a1.dilute_rate()) + " | " +
         fmt("%.2f x", a2.dense_rate() / a1.dense_rate()) + " | |\n");
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(a2.hash));
+    out(std::string("\n") + std::to_string(o.threads) + " threads: state hash " + hash +
+        (o.repeat > 1 ? (same2 ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");
   }
 
   if (!o.n_list.empty()) {
     out("\nscaling (1 thread): the settled bed tiled over a " + fmt("%.0f", c.height_m * 1e3) +
         " mm high box widened with N, " + std::to_string(o.scaling_steps) +
-        " steps timed each, each in a fresh process\n\n"
+        " steps timed (a third of it from 5e5 particles on), each run in a fresh process, the fastest of " +
+        std::to_string(o.repeat) + "\n\n"
         "| N | steps | ns / particle-step | peak memory B / particle | state arrays B / particle |\n"
         "|---:|---:|---:|---:|---:|\n");
     for (std::int64_t n : o.n_list) {
-      const ScalingRow r = scaling_run(c, bed, n, o.scaling_steps);
+      const std::int64_t steps = n >= 500000 ? std::max<std::int64_t>(1, o.scaling_steps / 3) : o.scaling_steps;
+      ScalingRow r;
+      for (int rep = 0; rep < o.repeat; ++rep) {
+        const ScalingRow q = scaling_run(c, bed, n, steps);
+        if (q.ok && (!r.ok || q.ns_per_particle_step < r.ns_per_particle_step)) r = q;
+      }
       if (!r.ok) {
         out("| " + std::to_string(n) + " | failed | | | |\n");
         continue;

@@ -6,7 +6,8 @@
 //       T_out/i = T_in − L·sgn_ε(ω_in),   L = T_0 + c·|T_drive|
 //   T_drive is the torque of the driving side referred to the input: T_in when power flows in
 //   → out, |T_out|/i when the load drives (overrunning).  The loss L always opposes the motion,
-//   so P_out = P_in − L·sgn_ε(ω)·ω: the gearbox takes power whichever way it flows.
+//   so P_out = P_in − L·sgn_ε(ω)·ω: the gearbox takes power whichever way it flows.  (Where the
+//   driving side changes, T_in = 0, T_out jumps by i·c·T_0/(1 − c): none when T_0 = 0.)
 //   c is set so that the efficiency equals η_rated at the rated output torque:
 //       T_in,rated = T_out,rated/(i η_rated),  c = 1 − η_rated − T_0/T_in,rated  (must be ≥ 0)
 //   η(T) = 1 − c − T_0/T_in: constant η_rated with T_0 = 0, falling at light load with T_0 > 0.

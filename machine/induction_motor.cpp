@@ -59,6 +59,7 @@ void validate(const InductionMotorCircuit& m) {
   require_positive(part, "Rr_ohm", m.Rr_ohm);
   require_positive(part, "deep_bar_factor", m.deep_bar_factor, true);
   require_positive(part, "deep_bar_exponent", m.deep_bar_exponent);
+  require_positive(part, "deep_bar_reactance_factor", m.deep_bar_reactance_factor, true);
   require_positive(part, "Lls_H (= Ls - Lm)", m.Lls_H, true);
   require_positive(part, "Llr_H (= Lr - Lm)", m.Llr_H, true);
   require_positive(part, "Lm_H", m.Lm_H);
@@ -89,7 +90,8 @@ InductionOperatingPoint induction_at_slip(const InductionMotorCircuit& m, const 
     ir = 0;
     e = is * zm;
   } else {
-    const cplx zr(rotor_resistance_ohm(m, slip * supply.f_Hz) / slip, w_e * m.Llr_H);
+    const double f_r = slip * supply.f_Hz;
+    const cplx zr(rotor_resistance_ohm(m, f_r) / slip, w_e * rotor_leakage_inductance_H(m, f_r));
     is = U / (zs + zm * zr / (zm + zr));
     ir = is * zm / (zm + zr);
     e = ir * zr;
@@ -129,10 +131,15 @@ double rotor_resistance_ohm(const InductionMotorCircuit& m, double f_rotor_Hz) {
   return m.Rr_ohm * (1 + m.deep_bar_factor * std::pow(std::abs(f_rotor_Hz) / m.f_rated_Hz, m.deep_bar_exponent));
 }
 
+double rotor_leakage_inductance_H(const InductionMotorCircuit& m, double f_rotor_Hz) {
+  if (m.deep_bar_reactance_factor == 0) return m.Llr_H;
+  return m.Llr_H / (1 + m.deep_bar_reactance_factor * std::pow(std::abs(f_rotor_Hz) / m.f_rated_Hz, m.deep_bar_exponent));
+}
+
 Breakdown induction_breakdown(const InductionMotorCircuit& m, const Supply& supply) {
   Breakdown b;
   if (!(supply.V_line_V > 0) || !(supply.f_Hz > 0)) return b;
-  if (m.deep_bar_factor > 0) {
+  if (m.deep_bar_factor > 0 || m.deep_bar_reactance_factor > 0) {
     // slip-dependent rotor resistance: largest torque on (0, 1] by a log scan and golden section
     double best = 0, s_best = 1;
     const int n = 120;

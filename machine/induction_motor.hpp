@@ -10,25 +10,29 @@
 //   I_s = U/Z,  I_r = I_s Z_m/(Z_m + Z_r),  E = I_r Z_r (air-gap voltage)
 //   P_el = 3 Re(U I_s*),  P_cu,s = 3|I_s|² Rs,  P_fe = 3|E|²/R_fe,  P_ag = 3|I_r|² Rr/s
 //   T = P_ag/ω_s,  P_cu,r = s P_ag,  P_mech = (1 − s) P_ag = T ω,  cos φ = P_el/(3|U||I_s|)
-//   Deep-bar option (deep_bar_factor α > 0): current displacement raises the rotor resistance
-//   with the rotor frequency f_r = s f:  Rr(f_r) = Rr (1 + α |f_r|/f_rated)  (linear fit of the
-//   skin effect, so a VFD at low frequency gets no starting-torque bonus it would not have);
-//   needed for catalogue motors whose T_LR/T_N is near T_b/T_N with a small rated slip.
-//   Breakdown is then found numerically (log scan + golden section on (0, 1]).
 //   so P_el = P_cu,s + P_fe + P_cu,r + P_mech exactly, at every slip (motoring, generating
 //   s < 0, plugging s > 1).  At s = 0 the rotor branch is open (T = 0).
 //   Breakdown from the Thevenin equivalent seen by the rotor branch (exact for this circuit):
 //   V_th = U Z_m/(Rs + jXls + Z_m),  Z_th = (Rs + jXls) Z_m/(Rs + jXls + Z_m),
 //   s_b = Rr/|Z_th + jXlr|,  T_b = 3|V_th|²/(2 ω_s (Re Z_th + |Z_th + jXlr|)).
+//   Deep-bar option (α or β > 0): current displacement in the rotor bars raises the rotor
+//   resistance and lowers the rotor leakage inductance with the rotor frequency f_r = s f:
+//     Rr(f_r) = Rr (1 + α x^q),  Llr(f_r) = Llr/(1 + β x^q),  x = |f_r|/f_rated,  q = 2 default
+//   (a smooth stand-in for the double-cage / deep-bar rotor: at small slip Rr, Llr, at standstill
+//   (1 + α) Rr and Llr/(1 + β); a VFD at low frequency keeps x small, as the real rotor does).
+//   Needed for catalogue (IEC N / NEMA B) motors whose T_LR/T_N lies near T_b/T_N at a small
+//   rated slip, or whose I_LR/I_N is large.  Breakdown is then found numerically (log scan +
+//   golden section on (0, 1]).
 //
 // Quasi-static: the circuit is evaluated afresh for the supply and rotor speed of each time
 // step (no flux or current transients; the electrical time constants, ~10–100 ms, are not
 // resolved, so the DOL inrush torque pulsation and the star–delta switching spike are absent).
 //
 // Reference: A. E. Fitzgerald, C. Kingsley, S. Umans, Electric Machinery, 6th ed., ch. 6
-// (equivalent circuit, Thevenin breakdown torque); parameter presets from the Modelica
-// Buildings library (Buildings.Electrical.AC.ThreePhasesBalanced... induction machine records),
-// ../shared/reference/data/induction_motor_preset_*.csv, convention Ls = Lls + Lm, Lr = Llr + Lm.
+// (equivalent circuit, Thevenin breakdown torque; deep-bar and double-cage rotors); parameter
+// presets: Modelica Buildings library induction-machine records (from MATLAB presets),
+// ../shared/reference/data/induction_motor_preset_*.csv, with Ls = Lls + Lm, Lr = Llr + Lm
+// (this convention reproduces the computed characteristics there; Ls = Lls does not).
 #pragma once
 
 #include <limits>
@@ -47,7 +51,8 @@ struct InductionMotorCircuit {
   double Lm_H = 0;                 // magnetising inductance
   double R_fe_ohm = std::numeric_limits<double>::infinity();  // core-loss resistance ∥ Lm (inf: off)
   double deep_bar_factor = 0;      // α: Rr(f_r) = Rr (1 + α (|f_r|/f_rated)^q), f_r = s f (0: single cage)
-  double deep_bar_exponent = 3;    // q
+  double deep_bar_reactance_factor = 0;  // β: Llr(f_r) = Llr/(1 + β (|f_r|/f_rated)^q)
+  double deep_bar_exponent = 2;    // q
   double J_rotor_kg_m2 = 0;        // rotor inertia (for the multibody; not used by the circuit)
 };
 
@@ -99,8 +104,10 @@ struct Breakdown {
   double torque_Nm = 0;
 };
 Breakdown induction_breakdown(const InductionMotorCircuit& m, const Supply& supply);
-// Rotor resistance at rotor frequency f_r = s f (deep-bar current displacement; Rr when α = 0).
+// Rotor resistance and leakage inductance at rotor frequency f_r = s f (deep-bar current
+// displacement; Rr and Llr when α = β = 0).
 double rotor_resistance_ohm(const InductionMotorCircuit& m, double f_rotor_Hz);
+double rotor_leakage_inductance_H(const InductionMotorCircuit& m, double f_rotor_Hz);
 
 // The usual figures at rated voltage and frequency; rated slip is where the shaft power
 // T ω equals P_rated (no friction and windage in the circuit: those are the bearing parts).

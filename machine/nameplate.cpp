@@ -36,9 +36,10 @@ struct Problem {
   std::vector<double> targets;
   bool fit_core = false;  // R_fe is an unknown (else infinite)
   bool deep_bar = false;  // α is an unknown (else 0)
+  bool deep_bar_x = false;  // β is an unknown (else 0)
   bool tie_rs = false;    // Rs = Rr (too few figures to fit both with α)
-  // full parameter vector: ln Rs, ln Rr, ln X_l, ln X_m, ln R_fe, ln α; the solver moves `free`
-  std::vector<double> full = std::vector<double>(6, 0.0);
+  // full parameter vector: ln Rs, ln Rr, ln X_l, ln X_m, ln R_fe, ln α, ln β; the solver moves `free`
+  std::vector<double> full = std::vector<double>(7, 0.0);
   std::vector<std::size_t> free;
   std::vector<double> expand(const std::vector<double>& x) const {
     std::vector<double> f = full;
@@ -68,6 +69,7 @@ InductionMotorCircuit circuit_of(const Problem& p, const std::vector<double>& xf
   m.Lm_H = std::exp(x[3]) / p.w_e;
   if (p.fit_core) m.R_fe_ohm = std::exp(x[4]);
   if (p.deep_bar) m.deep_bar_factor = std::exp(x[5]);
+  if (p.deep_bar_x) m.deep_bar_reactance_factor = std::exp(x[6]);
   return m;
 }
 
@@ -281,7 +283,7 @@ NameplateFit fit_induction_nameplate(const InductionNameplate& np) {
   if (I_N > 0) Im = std::sqrt(std::max(I_N * I_N - Ir * Ir, 0.09 * I_N * I_N));
   else Im = Ir * std::tan(std::acos(np.power_factor));
   const double xm = U / std::max(Im, 1e-6 * Ir);
-  p.full = {std::log(0.5 * rr), std::log(rr), std::log(xl), std::log(xm), std::log(30 * xm), 0.0};
+  p.full = {std::log(0.5 * rr), std::log(rr), std::log(xl), std::log(xm), std::log(30 * xm), 0.0, 0.0};
   p.free = {0, 1, 2, 3};
   if (p.fit_core) p.free.push_back(4);
 
@@ -304,24 +306,32 @@ NameplateFit fit_induction_nameplate(const InductionNameplate& np) {
     NameplateFit single = fit;
     const std::size_t m = p.targets.size();
     p.deep_bar = true;
-    p.tie_rs = m < 5;
     p.free = {1, 2, 3, 5};
+    const bool has_ILR = std::find(p.figures.begin(), p.figures.end(), Figure::locked_rotor_current) != p.figures.end();
+    if (has_ILR && m > p.free.size()) {
+      p.deep_bar_x = true;
+      p.free.push_back(6);
+    }
+    p.tie_rs = m <= p.free.size();
     if (!p.tie_rs) p.free.push_back(0);
-    if (p.fit_core && m >= 6) p.free.push_back(4);
+    if (p.fit_core && m > p.free.size()) p.free.push_back(4);
     else p.fit_core = false;
     const std::vector<double> start = p.full;
     NameplateFit best = single;
+    const std::vector<double> b_starts = p.deep_bar_x ? std::vector<double>{0.5, 2.0, 8.0} : std::vector<double>{1.0};
     for (double a0 : {0.5, 2.0, 8.0})
+      for (double b0 : b_starts)
       for (double r0 : {1.0, 0.5, 0.2}) {  // a few starts: the deep-bar problem has local minima
+        if (best.max_relative_residual <= 1e-9) break;
         p.full = start;
         p.full[5] = std::log(a0);
+        p.full[6] = std::log(b0);
         p.full[1] = std::log(r0 * rr);
         p.full[0] = std::log(r0 * rr);
         fit.iterations = 0;
         solve();
         fit.deep_bar = true;
         if (fit.max_relative_residual < best.max_relative_residual) best = fit;
-        if (best.max_relative_residual <= 1e-9) break;
       }
     fit = best;  // the better of single cage and deep bar
   }

@@ -12,10 +12,15 @@
 //   I(s_N) = I_N, η(s_N) = η_N, cos φ(s_N) = cos φ_N      (those given)
 //   I(1) = k_I I_N                   (optional)
 // Solved by Levenberg–Marquardt with a forward-difference Jacobian from the Kloss / Thevenin
-// start (Rs = Rr, X_l from T_b, s_b from the Kloss formula through (s_N, T_N)).  A fit whose
-// largest residual exceeds `tolerance` is refused with the residual table: the figures are
-// not those of a single-cage motor (deep-bar and double-cage rotors, NEMA C/D, have T_LR
-// near or above T_b and need a two-branch rotor, not modelled).
+// start (Rs = Rr/2, X_l from T_b, s_b from the Kloss formula through (s_N, T_N)).
+// If the single cage misses (typical of catalogue IEC N / NEMA B motors: T_LR/T_N near
+// T_b/T_N at a small rated slip, I_LR/I_N ~ 7), and allow_deep_bar, the deep-bar rotor of
+// induction_motor.hpp is fitted instead: unknowns Rr, X_l, Xm, α, then β if I_LR is given,
+// then Rs if figures remain (else Rs = Rr), then R_fe if figures still remain; several starts
+// (α, β ∈ {0.5, 2, 8}, Rr scaled 1, 0.5, 0.2), the best kept.  A fit whose largest residual
+// exceeds `tolerance` is refused with the residual table (the figures are not those of any
+// motor of this circuit family: check the ratios and the rated speed; small motors, under
+// ~5 kW, with I_LR given often fail: leave I_LR out there).
 // References: IEEE Std 112 (equivalent-circuit determination), IEC 60034-28 (parameters
 // from nameplate data); Kloss formula T/T_b = 2/(s/s_b + s_b/s).
 #pragma once

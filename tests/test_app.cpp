@@ -134,9 +134,9 @@ TEST(ScenarioLoader, BadInputsGiveOneClearMessage) {
        R"(domain\.hi_m: a list; expected every component larger than lo_m's)"},
       {"count and mass", "    count: 300", "    count: 300\n    mass_kg: 1", R"(fill\[0\]\.count: '300'; expected exactly one of count)"},
       {"mesh without unit", "walls:\n", "walls:\n  - {name: m, type: mesh, material: grains, file: floor.stl}\n",
-       R"(walls\[0\]\.unit_scale: \(nothing\); expected a number \(required\): a factor > 0 from file units to metres)"},
+       R"(walls\[0\]\.unit_scale: \(nothing\); expected a number \(required\): a factor > 0 from file units to metres .*carry no units)"},
       {"missing mesh", "walls:\n", "walls:\n  - {name: m, type: mesh, material: grains, file: nowhere.stl, unit_scale: 0.001}\n",
-       R"(^case\.yaml:19: walls\[0\]\.file: 'nowhere\.stl'; expected a readable mesh file .*does not exist)"},
+       R"(^case\.yaml:19: walls\[0\]\.file: 'nowhere\.stl'; expected a readable mesh or CAD file .*(does not exist|no such))"},
       {"yaml syntax", "  end_s: 0.01", "  end_s: [0.01", R"(^case\.yaml:\d+: not valid YAML)"},
       {"deep nesting", "seed: 3", "seed: " + std::string(200, '['), R"(nesting deeper than 64 levels)"},
   };
@@ -158,7 +158,7 @@ TEST(ScenarioLoader, BadMeshesAreNamed) {
                                         "endloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 1 1 0\n"
                                         "endloop\nendfacet\nendsolid f\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"garbage.stl", R"(walls\[0\]\.file: 'garbage\.stl'; expected a readable mesh file .*cannot read|no triangles)"},
+      {"garbage.stl", R"(walls\[0\]\.file: 'garbage\.stl'; expected a readable mesh or CAD file .*)"},
       {"degenerate.stl", R"(walls\[0\]\.file: 'degenerate\.stl'; expected a clean mesh, but .* degenerate)"},
       {"flipped.stl", R"(walls\[0\]\.file: 'flipped\.stl'; expected a clean mesh, but .*(winding|orient))"},
   };

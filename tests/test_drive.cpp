@@ -202,6 +202,46 @@ TEST(Nameplate, FitReproducesEveryPresetFromItsComputedFigures) {
   }
 }
 
+TEST(Nameplate, CatalogueMotorNeedsTheDeepBarRotor) {
+  // typical IEC 7.5 kW 4-pole catalogue figures: T_LR/T_N 2.3 near T_b/T_N 2.8 at 3 % slip and
+  // I_LR/I_N 7 -- out of reach of a single cage (its best fit misses by ~8 %)
+  InductionNameplate np;
+  np.P_rated_W = 7500;
+  np.V_line_V = 400;
+  np.f_Hz = 50;
+  np.poles = 4;
+  np.n_rated_rpm = 1455;
+  np.breakdown_torque_ratio = 2.8;
+  np.locked_rotor_torque_ratio = 2.3;
+  np.efficiency = 0.895;
+  np.power_factor = 0.83;
+  np.locked_rotor_current_ratio = 7.0;
+  np.J_rotor_kg_m2 = 0.03;
+  InductionNameplate single = np;
+  single.allow_deep_bar = false;
+  EXPECT_NE(message_of([&] { fit_induction_nameplate(single); }).find("no single-cage equivalent circuit"), std::string::npos);
+  const NameplateFit fit = fit_induction_nameplate(np);
+  EXPECT_TRUE(fit.deep_bar);
+  EXPECT_LT(fit.max_relative_residual, 1e-6);
+  const InductionCharacteristics c = induction_characteristics(fit.circuit);
+  std::printf("7.5 kW deep bar: alpha %.2f beta %.2f; T_b/T_N %.3f T_LR/T_N %.3f I_LR/I_N %.3f eta %.3f pf %.3f s_b %.3f\n",
+              fit.circuit.deep_bar_factor, fit.circuit.deep_bar_reactance_factor,
+              c.breakdown_torque_Nm / c.rated_torque_Nm, c.locked_rotor_torque_Nm / c.rated_torque_Nm,
+              c.locked_rotor_current_A / c.rated_current_A, c.rated_efficiency, c.rated_power_factor, c.breakdown_slip);
+  EXPECT_LT(rel(c.rated_speed_rpm, 1455), 0.01);
+  EXPECT_LT(rel(c.breakdown_torque_Nm / c.rated_torque_Nm, 2.8), 0.01);
+  EXPECT_LT(rel(c.locked_rotor_torque_Nm / c.rated_torque_Nm, 2.3), 0.01);
+  EXPECT_LT(rel(c.locked_rotor_current_A / c.rated_current_A, 7.0), 0.01);
+  EXPECT_LT(rel(c.rated_efficiency, 0.895), 0.01);
+  EXPECT_LT(rel(c.rated_power_factor, 0.83), 0.01);
+  // the power balance still closes with slip-dependent rotor parameters
+  for (double s : {0.03, 0.2, 0.7, 1.0}) {
+    const auto op = induction_at_slip(fit.circuit, rated_supply(fit.circuit), s);
+    EXPECT_NEAR(op.P_electrical_W, op.P_stator_copper_W + op.P_core_W + op.P_rotor_copper_W + op.P_mechanical_W,
+                1e-9 * op.P_electrical_W);
+  }
+}
+
 TEST(Nameplate, FitWithEfficiencyAndPowerFactorAddsCoreLoss) {
   InductionNameplate np = nameplate_5hp();
   // a real nameplate: efficiency below the copper-only circuit's, so R_fe absorbs the rest
@@ -248,7 +288,7 @@ TEST(Nameplate, RefusesInconsistentData) {
     np.locked_rotor_torque_ratio = 3.6;  // ... with T_LR almost at T_b
     np.locked_rotor_current_ratio = 3;
   });
-  EXPECT_NE(fit.find("no single-cage equivalent circuit"), std::string::npos) << fit;
+  EXPECT_NE(fit.find("no single-cage or deep-bar equivalent circuit"), std::string::npos) << fit;
   std::printf("example messages:\n  %s\n  %s\n  %s\n", below.c_str(), sync.c_str(), fit.c_str());
 }
 
@@ -354,7 +394,9 @@ TEST(DcMotor, NoLoadSpeedStallTorqueAndInductance) {
     E_cu += o.P_copper_W * dt;
   }
   EXPECT_NEAR(st.current_A / 30, 1 - std::exp(-1.0), 1e-9);
-  EXPECT_NEAR(E_el, E_cu + 0.5 * m.L_armature_H * st.current_A * st.current_A, 2e-3 * E_el);  // left-point sums
+  const double E_mag = 0.5 * m.L_armature_H * st.current_A * st.current_A;
+  std::printf("DC L/R rise: energy balance error %.2e (left-point sums)\n", std::abs(E_el - E_cu - E_mag) / E_el);
+  EXPECT_NEAR(E_el, E_cu + E_mag, 2e-3 * E_el);
 }
 
 // ----------------------------------------------------------------- gearbox --

@@ -12,10 +12,12 @@
 // and that the auger needs a positive drive torque about its axis.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 
 #include "dem/simulation.hpp"
 #include "geometry/inspect.hpp"
@@ -26,15 +28,23 @@ namespace g = augur::geometry;
 using namespace augur::dem;
 using augur::Vec3;
 
-TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
+namespace {
+
+struct Result {
+  MassLedger ledger;
+  double present_kg = 0, drive_torque_Nm = 0;
+};
+
+Result run(double omega_rad_s, double t_end_s) {
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/../shared/cad/fish_feeder_auger.stl";
   const double d_p = 0.002;
   auto auger = std::make_shared<TriMesh>(g::load_cad(file, 1e-3));
   const g::MeshReport rep = g::inspect(*auger, {.particle_diameter_m = d_p, .axis = {}, .find_axis = true});
-  ASSERT_TRUE(rep.axis.found && rep.screw.is_screw);
+  EXPECT_TRUE(rep.axis.found && rep.screw.is_screw);
+  if (!rep.axis.found) throw std::runtime_error("no axis found for " + file);
   const Vec3 d = rep.axis.axis.direction;  // about +x
   const Vec3 p0 = rep.axis.axis.point_m;   // on the axis at the x = -40 mm end
-  ASSERT_GT(d.x, 0.99);
+  EXPECT_GT(d.x, 0.99);
 
   g::HousingParams h;
   h.shape = g::HousingParams::Shape::trough;
@@ -53,7 +63,7 @@ TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
   h.hopper_height_m = 0.03;
   h.target_edge_m = d_p;
   auto housing = std::make_shared<TriMesh>(g::make_housing(h));
-  ASSERT_TRUE(housing->issues().empty());
+  EXPECT_TRUE(housing->issues().empty());
   const double Ri = 0.5 * h.screw_outer_diameter_m + h.clearance_m;
 
   Model m;
@@ -67,7 +77,7 @@ TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
   m.max_radius_m = 0.5 * d_p;
   m.domain.lo = {-0.05, -0.03, -0.04};
   m.domain.hi = {0.05, 0.03, 0.08};
-  const double omega = 4 * 2 * std::numbers::pi;  // 4 rev/s; left-handed flight -> conveys towards +x
+  const double omega = omega_rad_s;
   Wall wa = Wall::from_mesh("auger", auger, 1);
   wa.motion.kind = WallMotion::Kind::rotate;
   wa.motion.axis_point_m = p0;
@@ -88,13 +98,13 @@ TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
   Fill f;
   f.name = "hopper";
   f.region = Region::box({x_in0 + 0.0005, -0.0075, z_cover + 0.002}, {x_in0 + 0.0195, 0.0075, z_cover + 0.029});
-  f.count = 500;
+  f.count = 400;
   f.size.kind = SizeDistribution::Kind::fixed;
   f.size.diameter_m = d_p;
   sim.fill(f);
   const double m0 = sim.particle_mass_kg();
 
-  const double t_end = 1.0;
+  const double t_end = t_end_s;
   const auto steps = static_cast<std::int64_t>(t_end / m.dt_s);
   double torque_sum = 0;
   std::int64_t torque_n = 0;
@@ -105,16 +115,30 @@ TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
       ++torque_n;
     }
   }
-  const auto& L = sim.state().ledger;
-  const double drive = torque_sum / static_cast<double>(torque_n);
-  std::printf("  %lld steps; inserted %.4g g, discharged %.4g g (%lld particles), lost %lld, present %.4g g; "
-              "mean drive torque after 0.3 s %.3g N m\n",
-              static_cast<long long>(steps), 1e3 * L.inserted_kg, 1e3 * L.discharged_kg,
-              static_cast<long long>(L.discharged), static_cast<long long>(L.lost), 1e3 * sim.particle_mass_kg(),
-              drive);
-  EXPECT_NEAR(L.inserted_kg, m0, 1e-12);
-  EXPECT_NEAR(L.inserted_kg, sim.particle_mass_kg() + L.discharged_kg + L.lost_kg, 1e-9 * L.inserted_kg);
-  EXPECT_GT(L.discharged, 20) << "material must leave through the outlet";
+  Result r;
+  r.ledger = sim.state().ledger;
+  r.present_kg = sim.particle_mass_kg();
+  r.drive_torque_Nm = torque_sum / static_cast<double>(std::max<std::int64_t>(1, torque_n));
+  EXPECT_NEAR(r.ledger.inserted_kg, m0, 1e-12);
+  std::printf("  %.0f rev/s, %lld steps: inserted %.4g g, discharged %.4g g (%lld particles), lost %lld, present "
+              "%.4g g; mean drive torque after 0.3 s %.3g N m\n",
+              omega / (2 * std::numbers::pi), static_cast<long long>(steps), 1e3 * r.ledger.inserted_kg,
+              1e3 * r.ledger.discharged_kg, static_cast<long long>(r.ledger.discharged),
+              static_cast<long long>(r.ledger.lost), 1e3 * r.present_kg, r.drive_torque_Nm);
+  return r;
+}
+
+}  // namespace
+
+// 4 rev/s for 1 s: most of the material leaves; at rest for 0.5 s: none does (the
+// outlet is 35 mm downstream of the hopper, so only the flights can carry it there).
+TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
+  const Result still = run(0.0, 0.5);
+  EXPECT_EQ(still.ledger.discharged, 0);
+  const Result r = run(4 * 2 * std::numbers::pi, 1.0);  // left-handed flight turning +x: conveys towards +x
+  const auto& L = r.ledger;
+  EXPECT_NEAR(L.inserted_kg, r.present_kg + L.discharged_kg + L.lost_kg, 1e-9 * L.inserted_kg);
+  EXPECT_GT(L.discharged_kg, 0.5 * L.inserted_kg) << "material must leave through the outlet";
   EXPECT_LT(L.lost, 5) << "particles escaped the housing";
-  EXPECT_GT(drive, 0) << "the bed must resist the auger's rotation";
+  EXPECT_GT(r.drive_torque_Nm, 0) << "the bed must resist the auger's rotation";
 }
