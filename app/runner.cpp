@@ -91,7 +91,12 @@ std::vector<io::Column> series_columns(const Scenario& sc) {
                                                   {"motor_work_J", "J"},
                                                   {"dem_work_on_shaft_J", "J"},
                                                   {"gear_loss_J", "J"},
-                                                  {"bearing_loss_J", "J"}})
+                                                  {"bearing_loss_J", "J"},
+                                                  {"motor_current_A", "A"},
+                                                  {"electrical_power_W", "W"},
+                                                  {"electrical_energy_J", "J"},
+                                                  {"motor_loss_J", "J"},
+                                                  {"drive_tripped", "1"}})
       c.push_back(col);
   }
   const char* xyz[3] = {"x", "y", "z"};
@@ -142,9 +147,10 @@ class Runner {
     sim_->set_threads(opt_.threads);
     sim_->restore(s);
     if (coupling_) {
-      if (extra.size() != 17) throw std::runtime_error("checkpoint.bin holds no drive-train state for this scenario's machine");
+      if (extra.size() != 30) throw std::runtime_error("checkpoint.bin holds no drive-train state for this scenario's machine");
       train_->load(std::vector<double>(extra.begin(), extra.begin() + 9));
-      coupling_->load(std::vector<double>(extra.begin() + 9, extra.end()));
+      coupling_->load(std::vector<double>(extra.begin() + 9, extra.begin() + 17));
+      load_drive(std::vector<double>(extra.begin() + 17, extra.end()));
     }
     last_row_time_s_ = unhex(meta["last_row_time_s"].as<std::string>());
     for (const auto& v : meta["last_outlet_kg"]) last_outlet_kg_.push_back(unhex(v.as<std::string>()));
@@ -253,6 +259,11 @@ class Runner {
       v.push_back(coupling_->dem_work_on_screw_J());
       v.push_back(en.gear_loss_J);
       v.push_back(en.bearing_loss_J);
+      v.push_back(drive_out_.current_A);
+      v.push_back(drive_out_.P_electrical_W);
+      v.push_back(electrical_J_);
+      v.push_back(motor_loss_J_);
+      v.push_back(drive_out_.tripped ? 1.0 : 0.0);
     }
     for (std::size_t w = 0; w < sc_.model.walls.size(); ++w) {
       const dem::WallLoad load = w < r.wall_loads.size() ? r.wall_loads[w] : dem::WallLoad{};
@@ -268,8 +279,9 @@ class Runner {
     std::vector<double> extra;
     if (coupling_) {
       extra = train_->save();
-      const std::vector<double> c = coupling_->save();
+      const std::vector<double> c = coupling_->save(), d = save_drive();
       extra.insert(extra.end(), c.begin(), c.end());
+      extra.insert(extra.end(), d.begin(), d.end());
     }
     write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra);
     io::JsonValue::Array outlets;
@@ -350,11 +362,20 @@ class Runner {
     coupling::Drive drive;
     const double N = ms.train.gear_ratio, w_full = ms.speed_rpm * 2 * std::numbers::pi / 60;
     const double t0 = ms.start_s, ramp = ms.ramp_s;
-    drive.speed = [=](double t) {
-      if (t <= t0) return 0.0;
-      const double f = ramp > 0 ? std::min(1.0, (t - t0) / ramp) : 1.0;
-      return N * w_full * f;
-    };
+    if (ms.drive == "speed") {
+      drive.speed = [=](double t) {
+        if (t <= t0) return 0.0;
+        const double f = ramp > 0 ? std::min(1.0, (t - t0) / ramp) : 1.0;
+        return N * w_full * f;
+      };
+    } else {
+      drive.torque = [this](double t, double h, double w) {
+        drive_out_ = machine::drive_step(sc_.machine->motor, drive_state_, t, h, w);
+        electrical_J_ += drive_out_.P_electrical_W * h;
+        motor_loss_J_ += drive_out_.P_loss_W * h;
+        return drive_out_.torque_Nm;
+      };
+    }
     coupling_.emplace(*sim_, *train_, ms.coupling, drive);
   }
 
@@ -365,6 +386,34 @@ class Runner {
   std::optional<io::RunOutput> out_;
   std::optional<machine::ShaftTrain> train_;
   std::optional<coupling::ShaftCoupling> coupling_;
+  machine::DriveState drive_state_;
+  machine::DriveOutput drive_out_;
+  double electrical_J_ = 0, motor_loss_J_ = 0;
+
+  // drive state and the runner's energy integrals as numbers (checkpoints)
+  std::vector<double> save_drive() const {
+    const machine::DriveState& d = drive_state_;
+    const double reason = d.protection.reason.empty() ? 0 : d.protection.reason == "overcurrent" ? 1 : 2;
+    return {d.starter.switched ? 1.0 : 0.0, d.starter.t_switch_s, d.dc.current_A, d.protection.time_over_s, d.protection.i2t_A2s,
+            d.protection.tripped ? 1.0 : 0.0, reason, d.protection.t_trip_s, electrical_J_, motor_loss_J_,
+            drive_out_.current_A, drive_out_.P_electrical_W, drive_out_.tripped ? 1.0 : 0.0};
+  }
+  void load_drive(const std::vector<double>& v) {
+    machine::DriveState& d = drive_state_;
+    d.starter.switched = v[0] != 0;
+    d.starter.t_switch_s = v[1];
+    d.dc.current_A = v[2];
+    d.protection.time_over_s = v[3];
+    d.protection.i2t_A2s = v[4];
+    d.protection.tripped = v[5] != 0;
+    d.protection.reason = v[6] == 0 ? "" : v[6] == 1 ? "overcurrent" : "thermal overload";
+    d.protection.t_trip_s = v[7];
+    electrical_J_ = v[8];
+    motor_loss_J_ = v[9];
+    drive_out_.current_A = v[10];
+    drive_out_.P_electrical_W = v[11];
+    drive_out_.tripped = v[12] != 0;
+  }
   std::vector<double> last_outlet_kg_;
   double last_row_time_s_ = 0;
 };

@@ -554,6 +554,100 @@ machine::Bearing read_bearing(Obj& parent, const std::string& key) {
   return b;
 }
 
+
+// drive: {type: induction, nameplate: {...} | circuit: {...}, starter: {...}}
+void read_induction(Obj& d, MachineSpec& ms) {
+  machine::InductionDrive drive;
+  const bool np = d.has("nameplate"), ci = d.has("circuit");
+  if (np == ci) d.fail("nameplate", "exactly one of nameplate (rated data, fitted) or circuit (equivalent-circuit parameters)");
+  if (np) {
+    Obj n = d.child("nameplate", true);
+    machine::InductionNameplate p;
+    p.P_rated_W = n.num("power_W", "the rated shaft power > 0 (W)", positive);
+    p.V_line_V = n.num("voltage_V", "the rated line voltage > 0 (V)", positive);
+    p.f_Hz = n.num("frequency_Hz", "the rated frequency > 0 (Hz)", positive);
+    p.poles = static_cast<int>(n.integer("poles", 0, 2, 64));
+    if (p.poles == 0) n.fail("poles", "the number of poles (2, 4, 6, ...), required");
+    p.n_rated_rpm = n.num("rated_speed_rpm", "the rated speed > 0 (rev/min)", positive);
+    p.breakdown_torque_ratio = n.num("breakdown_torque_ratio", "T_b/T_N > 1", [](double x) { return x > 1; });
+    p.locked_rotor_torque_ratio = n.num("locked_rotor_torque_ratio", "T_LR/T_N > 0", positive);
+    p.I_rated_A = n.num("rated_current_A", 0.0, "a current > 0 (A)", positive);
+    p.efficiency = n.num("efficiency", 0.0, "an efficiency in (0, 1)", [](double x) { return x > 0 && x < 1; });
+    p.power_factor = n.num("power_factor", 0.0, "a power factor in (0, 1)", [](double x) { return x > 0 && x < 1; });
+    p.locked_rotor_current_ratio = n.num("locked_rotor_current_ratio", 0.0, "I_LR/I_N > 1", [](double x) { return x > 1; });
+    p.J_rotor_kg_m2 = n.num("rotor_inertia_kg_m2", "the motor rotor inertia > 0 (kg m^2)", positive);
+    try {
+      drive.motor = machine::fit_induction_nameplate(p).circuit;
+    } catch (const std::exception& e) {
+      n.fail("power_W", std::string("a consistent nameplate: ") + e.what());
+    }
+    n.finish();
+  } else {
+    Obj c = d.child("circuit", true);
+    machine::InductionMotorCircuit m;
+    m.poles = static_cast<int>(c.integer("poles", 4, 2, 64));
+    m.f_rated_Hz = c.num("frequency_Hz", "the rated frequency > 0 (Hz)", positive);
+    m.V_line_rated_V = c.num("voltage_V", "the rated line voltage > 0 (V)", positive);
+    m.P_rated_W = c.num("power_W", 0.0, "the rated power > 0 (W)", positive);
+    m.Rs_ohm = c.num("Rs_ohm", "the stator resistance per phase > 0 (ohm)", positive);
+    m.Rr_ohm = c.num("Rr_ohm", "the rotor resistance per phase > 0 (ohm)", positive);
+    m.Lls_H = c.num("Lls_H", "the stator leakage inductance > 0 (H)", positive);
+    m.Llr_H = c.num("Llr_H", "the rotor leakage inductance > 0 (H)", positive);
+    m.Lm_H = c.num("Lm_H", "the magnetising inductance > 0 (H)", positive);
+    m.J_rotor_kg_m2 = c.num("rotor_inertia_kg_m2", "the motor rotor inertia > 0 (kg m^2)", positive);
+    c.finish();
+    drive.motor = m;
+  }
+  const double V = drive.motor.V_line_rated_V, f = drive.motor.f_rated_Hz;
+  Obj st = d.child("starter", false);
+  const std::string type = st.choice("type", "direct", {"direct", "star_delta", "vfd"});
+  if (type == "direct") {
+    drive.starter = machine::DirectOnLine{V, f, st.num("start_s", 0.0, "a time >= 0 (s)", non_negative)};
+  } else if (type == "star_delta") {
+    machine::StarDelta sd;
+    sd.V_line_V = V;
+    sd.f_Hz = f;
+    sd.t_on_s = st.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+    sd.switch_speed_rad_s = st.num("switch_speed_rpm", 1e300, "a motor speed > 0 (rev/min)", positive) * 2 * std::numbers::pi / 60;
+    sd.switch_time_s = st.num("switch_time_s", 1e300, "a time > 0 (s)", positive);
+    sd.dead_time_s = st.num("dead_time_s", 0.0, "a time >= 0 (s)", non_negative);
+    drive.starter = sd;
+  } else {
+    machine::VfdRamp v;
+    v.V_base_V = V;
+    v.f_base_Hz = f;
+    v.f_start_Hz = st.num("start_frequency_Hz", 0.0, "a frequency >= 0 (Hz)", non_negative);
+    v.f_target_Hz = st.num("frequency_Hz", f, "a frequency > 0 (Hz)", positive);
+    v.ramp_time_s = st.num("ramp_s", 5.0, "a ramp time >= 0 (s)", non_negative);
+    v.V_boost_V = st.num("boost_V", 0.0, "a boost voltage >= 0 (V)", non_negative);
+    v.t_on_s = st.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+    drive.starter = v;
+  }
+  st.finish();
+  ms.motor.motor = drive;
+}
+
+void read_protection(Obj& d, machine::Protection& p) {
+  if (!d.has("protection")) return;
+  Obj o = d.child("protection", true);
+  if (o.has("overcurrent")) {
+    Obj c = o.child("overcurrent", true);
+    p.overcurrent.enabled = true;
+    p.overcurrent.I_rated_A = c.num("rated_current_A", "the rated current > 0 (A)", positive);
+    p.overcurrent.multiple = c.num("multiple", 10.0, "a multiple of the rated current > 1", [](double x) { return x > 1; });
+    p.overcurrent.delay_s = c.num("delay_s", 0.0, "a delay >= 0 (s)", non_negative);
+    c.finish();
+  }
+  if (o.has("thermal")) {
+    Obj c = o.child("thermal", true);
+    p.thermal.enabled = true;
+    p.thermal.I_set_A = c.num("rated_current_A", "the current setting > 0 (A)", positive);
+    p.thermal.trip_class_s = c.num("class_s", 10.0, "a trip class (10, 20, 30 s at 7.2 I_set)", positive);
+    c.finish();
+  }
+  o.finish();
+}
+
 // machine: the driven shaft, its drive train and drive (docs/scenario_format.md).
 void read_machine(Obj& root, Scenario& sc) {
   if (!root.has("machine")) return;
@@ -593,13 +687,37 @@ void read_machine(Obj& root, Scenario& sc) {
   }
   {
     Obj d = mo.child("drive", true);
-    ms.drive = d.choice("type", "", {"speed"});
-    ms.train.rotor_inertia_kg_m2 = d.num("rotor_inertia_kg_m2", "the rotor's moment of inertia > 0 (kg m^2)", positive);
+    ms.drive = d.choice("type", "", {"speed", "induction", "dc"});
     ms.train.rotor_bearing = read_bearing(d, "bearing");
     ms.start_s = d.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+    double rotor_J = 0;
     if (ms.drive == "speed") {
       ms.speed_rpm = d.num("rpm", "the shaft speed (rev/min)", any);
       ms.ramp_s = d.num("ramp_s", 0.0, "a ramp time >= 0 (s)", non_negative);
+    } else if (ms.drive == "induction") {
+      read_induction(d, ms);
+      rotor_J = ms.motor.motor.index() == 1 ? std::get<machine::InductionDrive>(ms.motor.motor).motor.J_rotor_kg_m2 : 0;
+    } else {
+      machine::DcMotor dc;
+      dc.V_armature_V = d.num("voltage_V", "the armature voltage > 0 (V)", positive);
+      dc.R_armature_ohm = d.num("resistance_ohm", "the armature resistance > 0 (ohm)", positive);
+      dc.k_torque_Nm_A = d.num("torque_constant_Nm_A", "the torque constant > 0 (N m/A = V s/rad)", positive);
+      dc.L_armature_H = d.num("inductance_H", 0.0, "the armature inductance >= 0 (H)", non_negative);
+      dc.J_rotor_kg_m2 = d.num("motor_inertia_kg_m2", 0.0, "the armature inertia >= 0 (kg m^2)", non_negative);
+      dc.ramp_time_s = d.num("ramp_s", 0.0, "a voltage ramp time >= 0 (s)", non_negative);
+      dc.t_on_s = ms.start_s;
+      rotor_J = dc.J_rotor_kg_m2;
+      ms.motor.motor = dc;
+    }
+    if (ms.drive != "speed") read_protection(d, ms.motor.protection);
+    // the rotor side of the train: motor rotor plus gearbox input, if given apart
+    ms.train.rotor_inertia_kg_m2 = d.num("rotor_inertia_kg_m2", rotor_J,
+                                         "the rotor-side moment of inertia > 0 (kg m^2; motor + gearbox reflected)", positive);
+    if (!(ms.train.rotor_inertia_kg_m2 > 0)) d.fail("rotor_inertia_kg_m2", "the rotor-side moment of inertia > 0 (kg m^2)");
+    try {
+      if (ms.drive != "speed") machine::validate(ms.motor);
+    } catch (const std::exception& e) {
+      d.fail("type", std::string("consistent drive data: ") + e.what());
     }
     d.finish();
   }

@@ -15,6 +15,7 @@
 
 #include "coupling/shaft_coupling.hpp"
 #include "dem/model.hpp"
+#include "machine/drive.hpp"
 #include "machine/shaft_train.hpp"
 
 namespace augur::app {
@@ -37,10 +38,11 @@ struct MachineSpec {
   std::string wall_name;
   machine::ShaftTrainParams train;
   coupling::ShaftCouplingParams coupling;
-  std::string drive = "speed";     // speed (ideal source)
+  std::string drive = "speed";     // speed (ideal source) | induction | dc
   double speed_rpm = 0;            // drive speed: screw speed reached after the ramp (rev/min)
   double ramp_s = 0;               // linear ramp from 0 (s)
   double start_s = 0;              // the drive starts (s)
+  machine::DriveParams motor;      // induction and dc (machine/drive.hpp)
 };
 
 struct Scenario {

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -35,6 +36,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the whole process (all threads), s: on a busy machine the
+// 1-thread rates by CPU time are what the code costs, by wall time what it got
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 struct Options {
   std::int64_t steps = -1, dilute_steps = -1;  // -1: the case's
@@ -170,7 +179,8 @@ double state_bytes(const dem::State& s) {
 // ---- Augur ----
 
 struct PhaseTimes {
-  double dilute_s = 0, dense_s = 0;
+  double dilute_s = 0, dense_s = 0;          // wall time
+  double dilute_cpu_s = 0, dense_cpu_s = 0;  // CPU time
   std::int64_t dilute_steps = 0, dense_steps = 0;
   std::int64_t n = 0;
   double solid_fraction = 0;
@@ -178,6 +188,8 @@ struct PhaseTimes {
   std::uint64_t hash = 0;
   double dilute_rate() const { return dilute_s > 0 ? static_cast<double>(n * dilute_steps) / dilute_s : 0; }
   double dense_rate() const { return dense_s > 0 ? static_cast<double>(n * dense_steps) / dense_s : 0; }
+  double dilute_cpu_rate() const { return dilute_cpu_s > 0 ? static_cast<double>(n * dilute_steps) / dilute_cpu_s : 0; }
+  double dense_cpu_rate() const { return dense_cpu_s > 0 ? static_cast<double>(n * dense_steps) / dense_cpu_s : 0; }
 };
 
 struct Initial {
@@ -198,11 +210,15 @@ PhaseTimes run_augur(const SettleCase& c, int threads, Initial* initial, std::ve
   t.dilute_steps = std::min(c.dilute_steps, c.steps);
   t.dense_steps = c.steps - t.dilute_steps;
   auto t0 = Clock::now();
+  double c0 = cpu_seconds();
   sim.run(t.dilute_steps);
   t.dilute_s = seconds_since(t0);
+  t.dilute_cpu_s = cpu_seconds() - c0;
+  c0 = cpu_seconds();
   t0 = Clock::now();
   sim.run(t.dense_steps);
   t.dense_s = seconds_since(t0);
+  t.dense_cpu_s = cpu_seconds() - c0;
   t.solid_fraction = solid_fraction(c, sim.state().particles.x);
   t.list_builds = sim.state().list_builds;
   t.contacts = sim.report().pair_contacts;
@@ -320,6 +336,7 @@ LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& 
   std::string line;
   std::vector<double> loop;
   std::vector<std::int64_t> steps;
+  std::vector<double> cpu_use;  // "% CPU use" after each loop
   std::string last_error;
   while (std::getline(log, line)) {
     double t = 0;
@@ -331,6 +348,8 @@ LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& 
       steps.push_back(nsteps);
       r.t.n = natoms;
     }
+    double pct = 0;
+    if (std::sscanf(line.c_str(), "%lf%% CPU use", &pct) == 1) cpu_use.push_back(pct / 100.0);
     if (line.rfind("ERROR", 0) == 0) last_error = line;
   }
   if (rc != 0 || loop.size() != 2) {
@@ -340,6 +359,8 @@ LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& 
   }
   r.t.dilute_s = loop[0];
   r.t.dense_s = loop[1];
+  r.t.dilute_cpu_s = loop[0] * (cpu_use.size() == 2 ? cpu_use[0] : 1.0);
+  r.t.dense_cpu_s = loop[1] * (cpu_use.size() == 2 ? cpu_use[1] : 1.0);
   r.t.dilute_steps = steps[0];
   r.t.dense_steps = steps[1];
   // final positions
@@ -368,6 +389,7 @@ LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& 
 struct ScalingRow {
   std::int64_t n_target = 0, n = 0, steps = 0;
   double ns_per_particle_step = 0;
+  double cpu_ns_per_particle_step = 0;  // by CPU time
   double peak_bytes_per_particle = 0;   // VmHWM growth of the child / n
   double state_bytes_per_particle = 0;  // arrays of the state / n
   std::int64_t contacts = 0;
@@ -410,13 +432,16 @@ ScalingRow scaling_child(const SettleCase& base, const std::vector<Vec3>& bed, s
   sim.refresh_forces();
   sim.run(10);  // warm up
   const auto t0 = Clock::now();
+  const double c0 = cpu_seconds();
   sim.run(steps);
   const double s = seconds_since(t0);
+  const double cs = cpu_seconds() - c0;
   ScalingRow row;
   row.n_target = n_target;
   row.n = static_cast<std::int64_t>(sim.state().particles.size());
   row.steps = steps;
   row.ns_per_particle_step = 1e9 * s / static_cast<double>(row.n * steps);
+  row.cpu_ns_per_particle_step = 1e9 * cs / static_cast<double>(row.n * steps);
   const long hwm = status_kib("VmHWM:");
   row.peak_bytes_per_particle = 1024.0 * static_cast<double>(hwm - rss0) / static_cast<double>(row.n);
   row.state_bytes_per_particle = state_bytes(sim.state()) / static_cast<double>(row.n);
@@ -508,6 +533,8 @@ int settle_command(const std::vector<std::string>& args) {
   auto keep_best = [](PhaseTimes& best, const PhaseTimes& t) {
     best.dilute_s = std::min(best.dilute_s, t.dilute_s);
     best.dense_s = std::min(best.dense_s, t.dense_s);
+    best.dilute_cpu_s = std::min(best.dilute_cpu_s, t.dilute_cpu_s);
+    best.dense_cpu_s = std::min(best.dense_cpu_s, t.dense_cpu_s);
   };
   char load0[128] = "";
   { std::ifstream("/proc/loadavg").getline(load0, sizeof load0); }
@@ -544,15 +571,19 @@ int settle_command(const std::vector<std::string>& args) {
   { std::ifstream("/proc/loadavg").getline(load1, sizeof load1); }
   out("fastest of " + std::to_string(o.repeat) + " rounds; load average before: " + load0 + ", after: " + load1 +
       "\n\n");
-  out("| code (1 thread) | dilute p-steps/s | dense p-steps/s | solid fraction |\n|---|---:|---:|---:|\n");
+  out("| code (1 thread) | dilute p-steps/s | dense p-steps/s | solid fraction | dilute, by CPU time | dense, by CPU time |\n"
+      "|---|---:|---:|---:|---:|---:|\n");
   out("| Augur | " + mps(a1.dilute_rate()) + " | " + mps(a1.dense_rate()) + " | " + fmt("%.4f", a1.solid_fraction) +
-      " |\n");
+      " | " + mps(a1.dilute_cpu_rate()) + " | " + mps(a1.dense_cpu_rate()) + " |\n");
   if (!o.skip_lammps) {
     out("| LAMMPS granular | " + mps(lm.t.dilute_rate()) + " | " + mps(lm.t.dense_rate()) + " | " +
-        fmt("%.4f", lm.t.solid_fraction) + " |\n");
+        fmt("%.4f", lm.t.solid_fraction) + " | " + mps(lm.t.dilute_cpu_rate()) + " | " + mps(lm.t.dense_cpu_rate()) +
+        " |\n");
     out("| Augur / LAMMPS | " + fmt("%.2f x", a1.dilute_rate() / lm.t.dilute_rate()) + " | " +
         fmt("%.2f x", a1.dense_rate() / lm.t.dense_rate()) + " | " +
-        fmt("%+.2f %%", 100.0 * (a1.solid_fraction - lm.t.solid_fraction) / lm.t.solid_fraction) + " |\n");
+        fmt("%+.2f %%", 100.0 * (a1.solid_fraction - lm.t.solid_fraction) / lm.t.solid_fraction) + " | " +
+        fmt("%.2f x", a1.dilute_cpu_rate() / lm.t.dilute_cpu_rate()) + " | " +
+        fmt("%.2f x", a1.dense_cpu_rate() / lm.t.dense_cpu_rate()) + " |\n");
   }
   {
     char hash[32];
@@ -585,21 +616,27 @@ int settle_command(const std::vector<std::string>& args) {
         " mm high box widened with N, " + std::to_string(o.scaling_steps) +
         " steps timed (a third of it from 5e5 particles on), each run in a fresh process, the fastest of " +
         std::to_string(o.repeat) + "\n\n"
-        "| N | steps | ns / particle-step | peak memory B / particle | state arrays B / particle |\n"
-        "|---:|---:|---:|---:|---:|\n");
+        "| N | steps | ns / particle-step | ns / particle-step, by CPU time | peak memory B / particle | state arrays B / particle |\n"
+        "|---:|---:|---:|---:|---:|---:|\n");
     for (std::int64_t n : o.n_list) {
       const std::int64_t steps = n >= 500000 ? std::max<std::int64_t>(1, o.scaling_steps / 3) : o.scaling_steps;
       ScalingRow r;
       for (int rep = 0; rep < o.repeat; ++rep) {
         const ScalingRow q = scaling_run(c, bed, n, steps);
-        if (q.ok && (!r.ok || q.ns_per_particle_step < r.ns_per_particle_step)) r = q;
+        if (q.ok && (!r.ok || q.ns_per_particle_step < r.ns_per_particle_step)) {
+          const double best_cpu = r.ok ? std::min(r.cpu_ns_per_particle_step, q.cpu_ns_per_particle_step) : q.cpu_ns_per_particle_step;
+          r = q;
+          r.cpu_ns_per_particle_step = best_cpu;
+        } else if (q.ok) {
+          r.cpu_ns_per_particle_step = std::min(r.cpu_ns_per_particle_step, q.cpu_ns_per_particle_step);
+        }
       }
       if (!r.ok) {
-        out("| " + std::to_string(n) + " | failed | | | |\n");
+        out("| " + std::to_string(n) + " | failed | | | | |\n");
         continue;
       }
       out("| " + std::to_string(r.n) + " | " + std::to_string(r.steps) + " | " + fmt("%.1f", r.ns_per_particle_step) +
-          " | " + fmt("%.0f", r.peak_bytes_per_particle) + " | " + fmt("%.0f", r.state_bytes_per_particle) + " |\n");
+          " | " + fmt("%.1f", r.cpu_ns_per_particle_step) + " | " + fmt("%.0f", r.peak_bytes_per_particle) + " | " + fmt("%.0f", r.state_bytes_per_particle) + " |\n");
     }
   }
   if (!o.out.empty()) {

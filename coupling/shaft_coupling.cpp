@@ -59,7 +59,7 @@ void ShaftCoupling::exchange() {
     if (drive_.speed) {
       Tm = train_.step_at_speed(h, drive_.speed(t + h), load);
     } else {
-      Tm = drive_.torque(t, train_.rotor_speed_rad_s());
+      Tm = drive_.torque(t, h, train_.rotor_speed_rad_s());
       train_.step(h, Tm, load);
     }
     motor_mean += Tm / sub;

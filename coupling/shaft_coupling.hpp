@@ -41,7 +41,7 @@ struct ShaftCouplingParams {
 // torque on the rotor (N m), or, for an ideal speed source, the rotor speed
 // it imposes (rad/s).
 struct Drive {
-  std::function<double(double t_s, double rotor_speed_rad_s)> torque;  // motor
+  std::function<double(double t_s, double dt_s, double rotor_speed_rad_s)> torque;  // motor, over [t, t + dt]
   std::function<double(double t_s)> speed;                             // ideal speed source (used if set)
 };
 

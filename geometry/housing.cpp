@@ -75,6 +75,21 @@ void validate(const HousingParams& p) {
   if (r.Ri / r.te > 2000 || r.L / r.te > 1e5) bad("target_edge_m", "too small for the housing size: raise it");
 }
 
+HousingParams housing_around(const ScrewParams& s, double clearance_m) {
+  HousingParams h;
+  const Vec3 d = normalized(s.axis);
+  h.screw_outer_diameter_m = s.outer_diameter_m;
+  h.clearance_m = clearance_m;
+  h.length_m = s.length_m + 2 * clearance_m;
+  h.axis_point_m = s.axis_point_m - clearance_m * d;
+  h.axis = d;
+  // any direction normal to the axis, preferring world +z as "up"
+  const Vec3 z{0, 0, 1};
+  h.up = std::fabs(dot(z, d)) < 0.9 ? z : Vec3{0, 1, 0};
+  h.target_edge_m = s.target_edge_m;
+  return h;
+}
+
 dem::TriMesh make_housing(const HousingParams& p) {
   validate(p);
   const Resolved R = resolve(p);

@@ -69,6 +69,9 @@ struct HousingParams {
 };
 
 void validate(const HousingParams& p);
+// A housing round a screw: same axis, the screw's outer diameter, `clearance_m` radially
+// and at both end plates; other members keep their defaults.
+HousingParams housing_around(const ScrewParams& screw, double clearance_m);
 dem::TriMesh make_housing(const HousingParams& p);
 
 // Reads parameters from a key -> value map (scenario loader, CLI): keys are the

@@ -16,5 +16,6 @@ foreach(src ${AUGUR_TEST_SOURCES})
     AUGUR_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference/data"
     AUGUR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AUGUR_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()

@@ -64,7 +64,7 @@ TEST(ShaftCoupling, FreeDrumConservesAngularMomentum) {
   cp.axis_point_m = {0, 0, 0};
   cp.axis = {0, 0, 1};
   cp.interval_steps = 10;
-  coupling::ShaftCoupling c(sim, train, cp, {[](double, double) { return 0.0; }, {}});
+  coupling::ShaftCoupling c(sim, train, cp, {[](double, double, double) { return 0.0; }, {}});
   c.begin();
 
   auto total = [&] {
@@ -120,6 +120,104 @@ TEST(ShaftTrain, BadParametersAreRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("gear ratio must be > 0"), std::string::npos);
   }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// A stiff induction motor at (nearly) constant speed and the ideal speed
+// source give the same mean DEM torque on the drum within the noise.  Both
+// runs are the demo drum (fewer beads), driven at 30 rpm from t = 0.2 s; the
+// mean is taken over 0.45-0.9 s and compared against 3 standard errors from
+// block averages (blocks of 0.03 s, longer than the torque's correlation time).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/runner.hpp"
+#include "app/scenario.hpp"
+
+namespace {
+
+struct MeanSe {
+  double mean = 0, se = 0, rpm = 0;
+};
+
+MeanSe window_mean(const std::filesystem::path& csv, double t0, double t1, double block_s) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) names.push_back(c);
+  }
+  auto col = [&](const std::string& n) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i].rfind(n, 0) == 0) return i;
+    return names.size();
+  };
+  const std::size_t it = col("time_s"), iq = col("shaft_torque_dem_Nm"), ir = col("shaft_speed_rpm");
+  std::vector<double> blocks;
+  double sum = 0, rpm = 0;
+  int n = 0, nrpm = 0;
+  double block_end = t0 + block_s;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
+    if (v[it] < t0 || v[it] > t1) continue;
+    rpm += v[ir];
+    ++nrpm;
+    if (v[it] > block_end) {
+      if (n) blocks.push_back(sum / n);
+      sum = 0;
+      n = 0;
+      block_end += block_s;
+    }
+    sum += v[iq];
+    ++n;
+  }
+  if (n) blocks.push_back(sum / n);
+  MeanSe r;
+  for (double b : blocks) r.mean += b / static_cast<double>(blocks.size());
+  double var = 0;
+  for (double b : blocks) var += (b - r.mean) * (b - r.mean) / static_cast<double>(blocks.size() - 1);
+  r.se = std::sqrt(var / static_cast<double>(blocks.size()));
+  r.rpm = rpm / nrpm;
+  return r;
+}
+
+TEST(ShaftCoupling, StiffMotorAndIdealSpeedSourceGiveTheSameTorque) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/drum.yaml";
+  const std::vector<std::string> common = {"time.end_s=0.7", "fill[0].count=500", "output.series_interval_s=0.002",
+                                           "output.snapshot_interval_s=0"};
+  std::vector<std::string> ideal = common, motor = common;
+  ideal.push_back("machine.drive={type: speed, rpm: 30, ramp_s: 0.1, start_s: 0.2, rotor_inertia_kg_m2: 2.0e-6}");
+  // a 370 W 4-pole motor through the 50:1 gearbox: its slip at this load is ~1e-4, i.e. "stiff"
+  motor.push_back("machine.drive={type: induction, start_s: 0.2, nameplate: {power_W: 370, voltage_V: 400, frequency_Hz: 50, "
+                  "poles: 4, rated_speed_rpm: 1380, breakdown_torque_ratio: 2.6, locked_rotor_torque_ratio: 2.3, "
+                  "efficiency: 0.7, power_factor: 0.72, rotor_inertia_kg_m2: 0.0009}, starter: {type: direct, start_s: 0.2}}");
+  const auto base = std::filesystem::temp_directory_path() / ("augur_test_coupling_" + std::to_string(::getpid()));
+  MeanSe r[2];
+  int k = 0;
+  for (const auto& sets : {ideal, motor}) {
+    const augur::app::Scenario sc = augur::app::load_scenario(file, sets);
+    augur::app::RunOptions opt;
+    opt.progress = false;
+    opt.threads = 2;
+    opt.out_dir = (base / std::to_string(k)).string();
+    ASSERT_EQ(augur::app::run_scenario(sc, opt), 0);
+    r[k] = window_mean(base / std::to_string(k) / "series.csv", 0.4, 0.7, 0.03);
+    ++k;
+  }
+  std::filesystem::remove_all(base);
+  EXPECT_LT(r[0].mean, 0) << "the bed resists the drum";
+  EXPECT_NEAR(r[1].rpm, 30.0, 0.05) << "a stiff motor runs at (nearly) the set speed";
+  EXPECT_NEAR(r[0].mean, r[1].mean, 3 * (r[0].se + r[1].se))
+      << "ideal " << r[0].mean << " +- " << r[0].se << ", motor " << r[1].mean << " +- " << r[1].se;
 }
 
 }  // namespace

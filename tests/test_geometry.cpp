@@ -210,6 +210,16 @@ TEST(Geometry, HousingsAreClosed) {
   EXPECT_NEAR(rmin, 0.055, 1e-9);
   // the hopper rises above the cover
   EXPECT_NEAR(m.bounds_hi().z - h.axis_point_m.z, 0.055 + 0.004 + 0.1, 1e-9);
+  // round a tilted screw: closed, and no screw vertex outside the housing's inner radius
+  const g::ScrewParams s = sweep()[1].p;
+  g::HousingParams a = g::housing_around(s, 0.004);
+  a.shape = g::HousingParams::Shape::tube;
+  a.wall_thickness_m = 0.005;
+  expect_closed(g::make_housing(a), "tube round a tilted screw");
+  const TriMesh sm = g::make_screw(s);
+  double rmax = 0;
+  for (const auto& v : sm.vertices()) rmax = std::max(rmax, line_dist(v, s.axis_point_m, normalized(s.axis)));
+  EXPECT_LE(rmax, 0.5 * a.screw_outer_diameter_m + 1e-12);
 }
 
 TEST(Geometry, WritersRoundTrip) {
