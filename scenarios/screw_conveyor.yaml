@@ -24,7 +24,7 @@ walls:
     type: screw
     material: steel
     params: {outer_diameter_m: 0.06, shaft_diameter_m: 0.024, pitch_m: 0.06, flight_thickness_m: 0.004,
-             length_m: 0.24, starts: 1, hand: right, axis_point_m: [0, 0, 0], axis: [1, 0, 0], target_edge_m: 0.004}
+             length_m: 0.234, starts: 1, hand: right, axis_point_m: [0.003, 0, 0], axis: [1, 0, 0], target_edge_m: 0.004}
     motion: {type: external}
   - name: trough
     type: housing

@@ -523,3 +523,50 @@ TEST(Geometry, CommandLineRoundTrip) {
       << err;
   expect_closed(g::load_cad(tmp("cli_housing.obj"), 1.0), "cli housing");
 }
+
+// Mesh checks: each problem is counted and comes with a fix.
+TEST(Geometry, ChecksAreReported) {
+  const TriMesh good = g::make_screw(sweep()[2].p);
+  auto has = [](const g::MeshReport& r, const std::string& s) {
+    for (const auto& w : r.warnings)
+      if (w.find(s) != std::string::npos) return true;
+    return false;
+  };
+  std::vector<Vec3> v = good.vertices();
+  std::vector<std::array<int, 3>> t = good.triangles();
+  {  // all normals inward
+    auto f = t;
+    for (auto& x : f) std::swap(x[1], x[2]);
+    const g::MeshReport r = g::inspect(TriMesh(v, f));
+    EXPECT_TRUE(r.inward_normals);
+    EXPECT_TRUE(has(r, "flip all normals"));
+  }
+  {  // a hole, one flipped triangle, a duplicate
+    auto f = t;
+    f.erase(f.begin() + 10);
+    std::swap(f[100][1], f[100][2]);
+    f.push_back(f[200]);
+    const g::MeshReport r = g::inspect(TriMesh(v, f));
+    EXPECT_EQ(r.open_edges, 3);
+    EXPECT_GE(r.inconsistent_normals, 1);
+    EXPECT_EQ(r.duplicate, 1);
+    EXPECT_TRUE(has(r, "not watertight"));
+    EXPECT_TRUE(has(r, "recompute normals"));
+    EXPECT_TRUE(has(r, "duplicate triangles"));
+  }
+  {  // two bodies, one of them degenerate somewhere
+    auto f = t;
+    auto w = v;
+    const int n = static_cast<int>(v.size());
+    for (const auto& p : v) w.push_back(p + Vec3{1, 0, 0});
+    for (const auto& x : t) f.push_back({x[0] + n, x[1] + n, x[2] + n});
+    w.push_back(w[0]);
+    f.push_back({0, 1, static_cast<int>(w.size()) - 1});
+    const g::MeshReport r = g::inspect(TriMesh(w, f), {.particle_diameter_m = 0.0001, .axis = {}, .find_axis = false});
+    EXPECT_EQ(r.bodies, 2);
+    EXPECT_GE(r.degenerate, 1);
+    EXPECT_TRUE(has(r, "separate bodies"));
+    EXPECT_TRUE(has(r, "degenerate"));
+    EXPECT_TRUE(has(r, "longer than 10 particle diameters"));
+  }
+}
