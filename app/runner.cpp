@@ -147,10 +147,10 @@ class Runner {
     sim_->set_threads(opt_.threads);
     sim_->restore(s);
     if (coupling_) {
-      if (extra.size() != 30) throw std::runtime_error("checkpoint.bin holds no drive-train state for this scenario's machine");
-      train_->load(std::vector<double>(extra.begin(), extra.begin() + 9));
-      coupling_->load(std::vector<double>(extra.begin() + 9, extra.begin() + 17));
-      load_drive(std::vector<double>(extra.begin() + 17, extra.end()));
+      if (extra.size() != 36) throw std::runtime_error("checkpoint.bin holds no drive-train state for this scenario's machine");
+      train_->load(std::vector<double>(extra.begin(), extra.begin() + 15));
+      coupling_->load(std::vector<double>(extra.begin() + 15, extra.begin() + 23));
+      load_drive(std::vector<double>(extra.begin() + 23, extra.end()));
     }
     last_row_time_s_ = unhex(meta["last_row_time_s"].as<std::string>());
     for (const auto& v : meta["last_outlet_kg"]) last_outlet_kg_.push_back(unhex(v.as<std::string>()));
@@ -360,7 +360,7 @@ class Runner {
     const MachineSpec& ms = *sc_.machine;
     train_.emplace(ms.train);
     coupling::Drive drive;
-    const double N = ms.train.gear_ratio, w_full = ms.speed_rpm * 2 * std::numbers::pi / 60;
+    const double N = ms.train.gear.ratio, w_full = ms.speed_rpm * 2 * std::numbers::pi / 60;
     const double t0 = ms.start_s, ramp = ms.ramp_s;
     if (ms.drive == "speed") {
       drive.speed = [=](double t) {

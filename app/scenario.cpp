@@ -541,15 +541,17 @@ void check_nesting(const std::string& text, const std::string& file) {
 }
 
 
-machine::Bearing read_bearing(Obj& parent, const std::string& key) {
-  machine::Bearing b;
-  b.enabled = parent.has(key);
-  if (!b.enabled) return b;
+machine::RotaryFriction read_bearing(Obj& parent, const std::string& key) {
+  machine::RotaryFriction b = machine::ShaftTrainParams::no_friction();
+  if (!parent.has(key)) return b;
   Obj o = parent.child(key, true);
-  b.enabled = o.boolean("enabled", true);
-  b.coulomb_Nm = o.num("coulomb_Nm", 0.0, "a friction torque >= 0 (N m)", non_negative);
-  b.viscous_Nm_s = o.num("viscous_Nm_s", 0.0, "a viscous coefficient >= 0 (N m s/rad)", non_negative);
-  b.smooth_rad_s = o.num("smooth_rad_s", 1e-3, "a regularisation speed > 0 (rad/s)", positive);
+  const bool on = o.boolean("enabled", true);
+  b.name = parent.key_path(key);
+  b.coulomb_torque_Nm = o.num("coulomb_Nm", 0.0, "a friction torque >= 0 (N m)", non_negative);
+  b.viscous_Nm_s_rad = o.num("viscous_Nm_s", 0.0, "a viscous coefficient >= 0 (N m s/rad)", non_negative);
+  b.regularisation_speed_rad_s = o.num("smooth_rad_s", 1e-3, "a regularisation speed > 0 (rad/s)", positive);
+  b.coulomb_on = on && b.coulomb_torque_Nm > 0;
+  b.viscous_on = on && b.viscous_Nm_s_rad > 0;
   o.finish();
   return b;
 }
@@ -673,16 +675,34 @@ void read_machine(Obj& root, Scenario& sc) {
   }
   {
     Obj g = mo.child("gearbox", false);
-    ms.train.gear_ratio = g.num("ratio", 1.0, "a gear ratio > 0 (motor speed / shaft speed)", positive);
-    ms.train.gear.efficiency = g.num("efficiency", 1.0, "an efficiency in (0, 1]", [](double e) { return e > 0 && e <= 1; });
-    ms.train.gear.enabled = g.boolean("losses", ms.train.gear.efficiency < 1);
+    machine::Gearbox& gb = ms.train.gear;
+    gb.ratio = g.num("ratio", 1.0, "a gear ratio > 0 (motor speed / shaft speed)", positive);
+    gb.efficiency_rated = g.num("efficiency", 1.0, "an efficiency in (0, 1] at the rated torque", [](double e) { return e > 0 && e <= 1; });
+    gb.no_load_loss_torque_Nm = g.num("no_load_loss_Nm", 0.0, "a loss torque >= 0 at the input (N m)", non_negative);
+    gb.rated_output_torque_Nm = g.num("rated_output_torque_Nm", 0.0, "a torque > 0 (N m)", positive);
+    gb.J_input_kg_m2 = g.num("input_inertia_kg_m2", 0.0, "an inertia >= 0 (kg m^2)", non_negative);
+    gb.J_output_kg_m2 = g.num("output_inertia_kg_m2", 0.0, "an inertia >= 0 (kg m^2)", non_negative);
+    gb.losses_on = g.boolean("losses", gb.efficiency_rated < 1 || gb.no_load_loss_torque_Nm > 0);
+    try {
+      machine::validate(gb);
+    } catch (const std::exception& e) {
+      g.fail("efficiency", std::string("consistent gearbox data: ") + e.what());
+    }
     g.finish();
   }
   {
     Obj c = mo.child("coupling", true);
-    ms.train.coupling_stiffness_Nm_rad = c.num("stiffness_Nm_rad", "a torsional stiffness > 0 (N m/rad)", positive);
-    ms.train.coupling_damping_Nm_s_rad = c.num("damping_Nm_s_rad", 0.0, "a torsional damping >= 0 (N m s/rad)", non_negative);
+    ms.train.coupling.compliant = true;
+    ms.train.coupling.stiffness_Nm_rad = c.num("stiffness_Nm_rad", "a torsional stiffness > 0 (N m/rad)", positive);
+    ms.train.coupling.damping_Nm_s_rad = c.num("damping_Nm_s_rad", 0.0, "a torsional damping >= 0 (N m s/rad)", non_negative);
     ms.coupling.interval_steps = static_cast<int>(c.integer("interval_steps", 10, 1, 100000));
+    if (c.has("limiter")) {
+      Obj l = c.child("limiter", true);
+      const std::string kind = l.choice("type", "", {"slip_clutch", "shear_pin"});
+      ms.train.limiter.kind = kind == "slip_clutch" ? machine::TorqueLimiterKind::slip_clutch : machine::TorqueLimiterKind::shear_pin;
+      ms.train.limiter.limit_Nm = l.num("limit_Nm", "the slip or shear torque > 0 (N m)", positive);
+      l.finish();
+    }
     c.finish();
   }
   {

@@ -12,10 +12,7 @@
 
 namespace augur::machine {
 
-double Bearing::torque(double omega) const {
-  if (!enabled) return 0;
-  return coulomb_Nm * std::tanh(omega / smooth_rad_s) + viscous_Nm_s * omega;
-}
+constexpr std::size_t kSaved = 15;
 
 struct ShaftTrain::Impl {
   ShaftTrainParams p;
@@ -26,6 +23,8 @@ struct ShaftTrain::Impl {
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btMultiBody* body = nullptr;
   ShaftTrainEnergy e;
+  TorqueLimiterState lim;
+  double Tc_last = 0;
   static constexpr int kRotor = 0, kScrew = 1;
 
   explicit Impl(const ShaftTrainParams& params) : p(params) {
@@ -34,7 +33,7 @@ struct ShaftTrain::Impl {
     const btVector3 axis(1, 0, 0);
     // inertia about the joint axis; the transverse values only need to be positive
     auto inertia = [](double J) { return btVector3(J, J, J); };
-    body->setupRevolute(kRotor, 1.0, inertia(p.rotor_inertia_kg_m2), -1, btQuaternion::getIdentity(), axis,
+    body->setupRevolute(kRotor, 1.0, inertia(rotor_J()), -1, btQuaternion::getIdentity(), axis,
                         btVector3(0, 1, 0), btVector3(0, 0, 0), true);
     body->setupRevolute(kScrew, 1.0, inertia(p.screw_inertia_kg_m2), -1, btQuaternion::getIdentity(), axis,
                         btVector3(0, -1, 0), btVector3(0, 0, 0), true);
@@ -51,73 +50,79 @@ struct ShaftTrain::Impl {
     delete body;
   }
 
-  double N() const { return p.gear_ratio; }
+  double N() const { return p.gear.ratio; }
+  double rotor_J() const { return p.rotor_inertia_kg_m2 + gearbox_reflected_inertia_kg_m2(p.gear); }
   double q(int i) const { return body->getJointPos(i); }
   double qd(int i) const { return body->getJointVel(i); }
 
-  double coupling_torque() const {
-    return p.coupling_stiffness_Nm_rad * (q(kRotor) / N() - q(kScrew)) +
-           p.coupling_damping_Nm_s_rad * (qd(kRotor) / N() - qd(kScrew));
+  // Torques at the start of a step, except the motor's.  Updates the limiter.
+  struct Torques {
+    double rotor = 0, screw = 0, Tc = 0;
+    double slip_loss_J = 0;  // dissipated by clutch slip in this evaluation
+    GearboxFlow flow;
+  };
+  Torques torques(double T_load) {
+    Torques t;
+    const double wr = qd(kRotor), ws = qd(kScrew);
+    const double slipped0 = lim.slipped_energy_J;
+    t.Tc = machine::coupling_torque_Nm(p.coupling, p.limiter, lim, q(kRotor) / N() - q(kScrew), wr / N() - ws);
+    t.slip_loss_J = lim.slipped_energy_J - slipped0;
+    t.flow = gearbox_from_output(p.gear, t.Tc, wr);  // the input torque that delivers T_c
+    t.rotor = -t.flow.T_in_Nm + friction_torque_Nm(p.rotor_bearing, wr);
+    t.screw = t.Tc + T_load + friction_torque_Nm(p.screw_bearing, ws);
+    return t;
   }
 
-  void step(double dt, double T_motor, double T_load) {
+  void step(double dt, double T_motor, const Torques& t, double T_load) {
     const double wr = qd(kRotor), ws = qd(kScrew);
-    double tau_r = T_motor - p.rotor_bearing.torque(wr);
-    double tau_s = T_load - p.screw_bearing.torque(ws);
-    double gear_loss_power = 0, damping_power = 0;
-    {
-      const double Tc = coupling_torque();
-      const double w_out = wr / N();
-      const double eta = p.gear.enabled ? p.gear.efficiency : 1.0;
-      // power leaving the gearbox output: Tc w_out; the motor side supplies it / eta, or receives it * eta
-      const double T_in = Tc * w_out >= 0 ? Tc / (N() * eta) : Tc * eta / N();
-      tau_r -= T_in;
-      tau_s += Tc;
-      gear_loss_power = T_in * wr - Tc * w_out;
-      damping_power = p.coupling_damping_Nm_s_rad * (w_out - ws) * (w_out - ws);
-    }
-    body->addJointTorque(kRotor, tau_r);
-    body->addJointTorque(kScrew, tau_s);
+    body->addJointTorque(kRotor, T_motor + t.rotor);
+    body->addJointTorque(kScrew, t.screw);
     world.stepSimulation(dt, 0, dt);  // one explicit step of exactly dt
+    Tc_last = t.Tc;
     // powers at the mid-step speed (trapezoid in time)
     const double wr_m = 0.5 * (wr + qd(kRotor)), ws_m = 0.5 * (ws + qd(kScrew));
+    const double dw = wr / N() - ws;
     e.motor_work_J += T_motor * wr_m * dt;
     e.load_work_J += T_load * ws_m * dt;
-    e.bearing_loss_J += (p.rotor_bearing.torque(wr) * wr_m + p.screw_bearing.torque(ws) * ws_m) * dt;
-    e.gear_loss_J += gear_loss_power * dt;
-    e.coupling_damping_loss_J += damping_power * dt;
+    e.bearing_loss_J -= (friction_torque_Nm(p.rotor_bearing, wr) * wr_m + friction_torque_Nm(p.screw_bearing, ws) * ws_m) * dt;
+    e.gear_loss_J += (t.flow.T_in_Nm * wr_m - t.Tc * wr_m / N()) * dt;
+    e.coupling_damping_loss_J += (lim.broken ? 0.0 : p.coupling.damping_Nm_s_rad * dw * dw) * dt;
+    e.clutch_slip_loss_J += t.slip_loss_J;
   }
 };
 
 ShaftTrain::ShaftTrain(const ShaftTrainParams& p) {
   auto bad = [](const std::string& s) { throw std::invalid_argument("drive train: " + s); };
-  if (!(p.gear_ratio > 0) || !std::isfinite(p.gear_ratio)) bad("gear ratio must be > 0 (got " + std::to_string(p.gear_ratio) + ")");
   if (!(p.rotor_inertia_kg_m2 > 0)) bad("rotor inertia must be > 0 kg m^2");
   if (!(p.screw_inertia_kg_m2 > 0)) bad("screw inertia must be > 0 kg m^2");
-  if (p.gear.enabled && !(p.gear.efficiency > 0 && p.gear.efficiency <= 1)) bad("gear efficiency must be in (0, 1]");
-  if (!(p.coupling_stiffness_Nm_rad > 0)) bad("coupling stiffness must be > 0 N m/rad (a rigid coupling is a stiff one)");
-  if (!(p.coupling_damping_Nm_s_rad >= 0)) bad("coupling damping must be >= 0 N m s/rad");
+  if (!p.coupling.compliant) bad("a rigid coupling is modelled as a stiff one: give coupling stiffness_Nm_rad");
+  try {
+    validate(p.gear);
+    validate(p.coupling);
+    validate(p.limiter);
+    validate(p.rotor_bearing);
+    validate(p.screw_bearing);
+  } catch (const std::exception& e) {
+    bad(e.what());
+  }
   impl_ = std::make_unique<Impl>(p);
 }
 ShaftTrain::~ShaftTrain() = default;
 ShaftTrain::ShaftTrain(ShaftTrain&&) noexcept = default;
 ShaftTrain& ShaftTrain::operator=(ShaftTrain&&) noexcept = default;
 
-void ShaftTrain::step(double dt, double motor_torque_Nm, double load_torque_Nm) { impl_->step(dt, motor_torque_Nm, load_torque_Nm); }
+void ShaftTrain::step(double dt, double motor_torque_Nm, double load_torque_Nm) {
+  const Impl::Torques t = impl_->torques(load_torque_Nm);
+  impl_->step(dt, motor_torque_Nm, t, load_torque_Nm);
+}
+
 double ShaftTrain::step_at_speed(double dt, double target, double load_torque_Nm) {
-  // Every other torque on the rotor is explicit in the speeds at the start of
-  // the step, so the rotor's speed change is linear in the motor torque:
-  // probe the other torques with a zero-motor-torque evaluation.
+  // every other torque is explicit in the state at the start of the step, so
+  // the motor torque that lands the rotor on the target speed is direct
   Impl& I = *impl_;
-  const double wr = I.qd(Impl::kRotor), ws = I.qd(Impl::kScrew);
-  const double Tc = I.coupling_torque();
-  const double w_out = wr / I.N();
-  const double eta = I.p.gear.enabled ? I.p.gear.efficiency : 1.0;
-  const double T_in = Tc * w_out >= 0 ? Tc / (I.N() * eta) : Tc * eta / I.N();
-  const double others = -T_in - I.p.rotor_bearing.torque(wr);
-  const double Tm = I.p.rotor_inertia_kg_m2 * (target - wr) / dt - others;
-  (void)ws;
-  I.step(dt, Tm, load_torque_Nm);
+  const Impl::Torques t = I.torques(load_torque_Nm);
+  const double Tm = I.rotor_J() * (target - I.qd(Impl::kRotor)) / dt - t.rotor;
+  I.step(dt, Tm, t, load_torque_Nm);
   return Tm;
 }
 
@@ -125,11 +130,12 @@ std::vector<double> ShaftTrain::save() const {
   const Impl& I = *impl_;
   const ShaftTrainEnergy& e = I.e;
   return {I.q(Impl::kRotor), I.qd(Impl::kRotor), I.q(Impl::kScrew), I.qd(Impl::kScrew),
-          e.motor_work_J, e.load_work_J, e.gear_loss_J, e.bearing_loss_J, e.coupling_damping_loss_J};
+          e.motor_work_J, e.load_work_J, e.gear_loss_J, e.bearing_loss_J, e.coupling_damping_loss_J, e.clutch_slip_loss_J,
+          I.lim.slip_angle_rad, I.lim.slipped_energy_J, I.lim.broken ? 1.0 : 0.0, I.lim.slipping ? 1.0 : 0.0, I.Tc_last};
 }
 
 void ShaftTrain::load(const std::vector<double>& v) {
-  if (v.size() != 9) throw std::invalid_argument("drive-train state: expected 9 numbers, got " + std::to_string(v.size()));
+  if (v.size() != kSaved) throw std::invalid_argument("drive-train state: expected 15 numbers, got " + std::to_string(v.size()));
   Impl& I = *impl_;
   I.body->setJointPos(Impl::kRotor, v[0]);
   I.body->setJointVel(Impl::kRotor, v[1]);
@@ -140,6 +146,12 @@ void ShaftTrain::load(const std::vector<double>& v) {
   I.e.gear_loss_J = v[6];
   I.e.bearing_loss_J = v[7];
   I.e.coupling_damping_loss_J = v[8];
+  I.e.clutch_slip_loss_J = v[9];
+  I.lim.slip_angle_rad = v[10];
+  I.lim.slipped_energy_J = v[11];
+  I.lim.broken = v[12] != 0;
+  I.lim.slipping = v[13] != 0;
+  I.Tc_last = v[14];
 }
 
 void ShaftTrain::set_speed(double w) {
@@ -150,23 +162,34 @@ double ShaftTrain::rotor_angle_rad() const { return impl_->q(Impl::kRotor); }
 double ShaftTrain::rotor_speed_rad_s() const { return impl_->qd(Impl::kRotor); }
 double ShaftTrain::screw_angle_rad() const { return impl_->q(Impl::kScrew); }
 double ShaftTrain::screw_speed_rad_s() const { return impl_->qd(Impl::kScrew); }
-double ShaftTrain::coupling_torque_Nm() const { return impl_->coupling_torque(); }
+double ShaftTrain::coupling_torque_Nm() const { return impl_->Tc_last; }
+bool ShaftTrain::limiter_broken() const { return impl_->lim.broken; }
+double ShaftTrain::limiter_slip_rad() const { return impl_->lim.slip_angle_rad; }
 const ShaftTrainParams& ShaftTrain::params() const { return impl_->p; }
 
 double ShaftTrain::max_step_s() const {
+  // explicit limits: the torsional mode (omega_c h <= 0.1), and the slope of
+  // the regularised friction, T_c / eps + b, acting as a damper on each shaft (h slope / J <= 0.5)
   const ShaftTrainParams& p = impl_->p;
-  const double N = p.gear_ratio;
-  const double wc = std::sqrt(p.coupling_stiffness_Nm_rad * (1 / p.screw_inertia_kg_m2 + 1 / (N * N * p.rotor_inertia_kg_m2)));
-  return 0.1 / wc;
+  const double N = impl_->N();
+  double h = 0.1 / coupling_natural_frequency_rad_s(p.coupling, N * N * impl_->rotor_J(), p.screw_inertia_kg_m2);
+  auto slope = [](const RotaryFriction& f) {
+    double s = f.viscous_on ? f.viscous_Nm_s_rad : 0.0;
+    if (f.coulomb_on && f.regularisation_speed_rad_s > 0) s += f.coulomb_torque_Nm / f.regularisation_speed_rad_s;
+    return s;
+  };
+  if (slope(p.rotor_bearing) > 0) h = std::min(h, 0.5 * impl_->rotor_J() / slope(p.rotor_bearing));
+  if (slope(p.screw_bearing) > 0) h = std::min(h, 0.5 * p.screw_inertia_kg_m2 / slope(p.screw_bearing));
+  return h;
 }
 
 ShaftTrainEnergy ShaftTrain::energy() const {
   ShaftTrainEnergy e = impl_->e;
   const ShaftTrainParams& p = impl_->p;
   const double wr = rotor_speed_rad_s(), ws = screw_speed_rad_s();
-  e.kinetic_J = 0.5 * p.rotor_inertia_kg_m2 * wr * wr + 0.5 * p.screw_inertia_kg_m2 * ws * ws;
-  const double twist = rotor_angle_rad() / p.gear_ratio - screw_angle_rad();
-  e.coupling_elastic_J = 0.5 * p.coupling_stiffness_Nm_rad * twist * twist;
+  e.kinetic_J = 0.5 * impl_->rotor_J() * wr * wr + 0.5 * p.screw_inertia_kg_m2 * ws * ws;
+  const double twist = rotor_angle_rad() / impl_->N() - screw_angle_rad();
+  e.coupling_elastic_J = coupling_energy_J(p.coupling, impl_->lim, twist);
   return e;
 }
 

@@ -8,42 +8,42 @@
 // The gearbox output turns at theta_r / N; a torsional coupling joins it to
 // the screw:  T_c = k (theta_r / N - theta_s) + c (omega_r / N - omega_s).
 // Joint torques each step (every part separately switchable):
-//   rotor:  T_motor - T_c / (N eta)  (eta when power flows back)  - bearing(omega_r)
-//   screw:  T_c + T_load(DEM) - bearing(omega_s)
-//   bearing(omega) = T_coulomb tanh(omega / omega_smooth) + c_viscous omega
+//   rotor:  T_motor - T_in(T_c) + friction(omega_r)
+//   screw:  T_c + T_load(DEM) + friction(omega_s)
+// T_in is the gearbox input torque that delivers T_c at its output with its
+// load-dependent losses (machine/gearbox.hpp); friction is bearing and seal
+// friction (machine/friction.hpp); T_c passes a torque limiter (slip clutch
+// or shear pin, machine/shaft_coupling.hpp).
 // Bullet advances with explicit fixed steps (stepSimulation(dt, 0, dt): no
 // hidden sub-steps), the joint-speed clamp lifted and link damping off.
 // Bullet's multibody integrator is semi-implicit Euler, stable for the
 // coupling while omega_c dt < 2, omega_c = sqrt(k (1/J_s + 1/(N^2 J_r)));
-// ShaftTrain::max_step_s() reports 0.1 / omega_c, the step it keeps below.
+// ShaftTrain::max_step_s() reports 0.1 / omega_c, or less where the
+// regularised Coulomb friction (slope T_c / eps) would make the step unstable.
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "machine/friction.hpp"
+#include "machine/gearbox.hpp"
+#include "machine/shaft_coupling.hpp"
+
 namespace augur::machine {
 
-struct Bearing {
-  bool enabled = true;
-  double coulomb_Nm = 0;          // Coulomb friction torque (seal and bearing)
-  double viscous_Nm_s = 0;        // viscous drag torque per rad/s
-  double smooth_rad_s = 1e-3;     // tanh regularisation of the Coulomb part near zero speed
-  double torque(double omega) const;  // friction torque, signed like omega (the joint gets minus this)
-};
-
-struct GearEfficiency {
-  bool enabled = true;
-  double efficiency = 0.95;       // eta at any load (CEMA: helical 0.95/0.94/0.93 for 1/2/3 stages)
-};
-
 struct ShaftTrainParams {
-  double rotor_inertia_kg_m2 = 0.0131;   // motor rotor + gearbox reflected to the motor shaft
+  double rotor_inertia_kg_m2 = 0.0131;   // motor rotor (the gearbox's reflected inertia is added)
   double screw_inertia_kg_m2 = 1.0;      // screw about its axis
-  double gear_ratio = 1.0;               // motor speed / screw speed (> 0)
-  GearEfficiency gear;
-  double coupling_stiffness_Nm_rad = 1e4;
-  double coupling_damping_Nm_s_rad = 1.0;
-  Bearing rotor_bearing, screw_bearing;
+  Gearbox gear;                          // ratio = motor speed / screw speed; losses (machine/gearbox.hpp)
+  TorsionalCoupling coupling{true, 1e4, 1.0};  // gearbox output to screw (machine/shaft_coupling.hpp)
+  TorqueLimiter limiter;                 // slip clutch or shear pin in the coupling
+  RotaryFriction rotor_bearing = no_friction(), screw_bearing = no_friction();  // machine/friction.hpp
+
+  static RotaryFriction no_friction() {
+    RotaryFriction f;
+    f.coulomb_on = f.viscous_on = false;
+    return f;
+  }
 };
 
 // Energy bookkeeping (J), integrated with the same steps as the motion.
@@ -53,6 +53,7 @@ struct ShaftTrainEnergy {
   double gear_loss_J = 0;
   double bearing_loss_J = 0;
   double coupling_damping_loss_J = 0;
+  double clutch_slip_loss_J = 0;
   double kinetic_J = 0;           // of rotor and screw now
   double coupling_elastic_J = 0;  // now
 };
@@ -81,7 +82,9 @@ class ShaftTrain {
   double rotor_speed_rad_s() const;
   double screw_angle_rad() const;
   double screw_speed_rad_s() const;
-  double coupling_torque_Nm() const;     // T_c at the current state
+  double coupling_torque_Nm() const;     // T_c of the last step
+  bool limiter_broken() const;           // shear pin broken
+  double limiter_slip_rad() const;       // slip clutch: angle slipped so far
   double max_step_s() const;
   const ShaftTrainParams& params() const;
   ShaftTrainEnergy energy() const;

@@ -52,11 +52,9 @@ TEST(ShaftCoupling, FreeDrumConservesAngularMomentum) {
   machine::ShaftTrainParams tp;
   tp.rotor_inertia_kg_m2 = 2e-4;
   tp.screw_inertia_kg_m2 = 1e-4;
-  tp.gear_ratio = 1;
-  tp.gear.enabled = false;
-  tp.coupling_stiffness_Nm_rad = 5;
-  tp.coupling_damping_Nm_s_rad = 1e-4;
-  tp.rotor_bearing.enabled = tp.screw_bearing.enabled = false;
+  tp.gear.ratio = 1;
+  tp.gear.losses_on = false;
+  tp.coupling = {true, 5, 1e-4};
   machine::ShaftTrain train(tp);
   train.set_speed(20.0);
   coupling::ShaftCouplingParams cp;
@@ -87,38 +85,67 @@ TEST(ShaftTrain, EnergyBalanceUnderConstantTorque) {
   machine::ShaftTrainParams p;
   p.rotor_inertia_kg_m2 = 0.0131;
   p.screw_inertia_kg_m2 = 2.0;
-  p.gear_ratio = 20;
-  p.gear.efficiency = 0.94;
-  p.coupling_stiffness_Nm_rad = 2e4;
-  p.coupling_damping_Nm_s_rad = 20;
-  p.rotor_bearing = {true, 0.05, 0.01, 1e-3};
-  p.screw_bearing = {true, 1.0, 0.5, 1e-3};
+  p.gear = machine::gearbox_helical(20, 2);  // CEMA: 0.94
+  p.coupling = {true, 2e4, 20};
+  p.rotor_bearing = {"rotor", true, 0.05, 0, 0, true, 0.01, 1e-3};
+  p.screw_bearing = {"screw", true, 1.0, 0, 0, true, 0.5, 1e-3};
   machine::ShaftTrain t(p);
   const double h = t.max_step_s();
   for (int k = 0; k < 200000; ++k) t.step(h, 20.0, -5.0);
   const auto e = t.energy();
-  const double out = e.kinetic_J + e.coupling_elastic_J + e.gear_loss_J + e.bearing_loss_J + e.coupling_damping_loss_J;
+  const double out = e.kinetic_J + e.coupling_elastic_J + e.gear_loss_J + e.bearing_loss_J + e.coupling_damping_loss_J +
+                     e.clutch_slip_loss_J;
   const double in = e.motor_work_J + e.load_work_J;
   EXPECT_GT(t.screw_speed_rad_s(), 1.0);
   EXPECT_GT(e.gear_loss_J, 0);
   EXPECT_NEAR(out, in, 1e-3 * e.motor_work_J) << "in " << in << " out " << out;
   // no 100 rad/s clamp: a light free rotor passes 100 rad/s
   machine::ShaftTrainParams q = p;
-  q.rotor_bearing.enabled = q.screw_bearing.enabled = false;
+  q.rotor_bearing = q.screw_bearing = machine::ShaftTrainParams::no_friction();
   machine::ShaftTrain fast(q);
   fast.set_speed(10.0);  // rotor at 200 rad/s
   fast.step(fast.max_step_s(), 0, 0);
   EXPECT_NEAR(fast.rotor_speed_rad_s(), 200.0, 1e-9);
 }
 
+// Overload protection in the coupling: a slip clutch never passes more than
+// its limit and slips while the screw is blocked; a shear pin breaks once.
+TEST(ShaftTrain, TorqueLimiters) {
+  machine::ShaftTrainParams p;
+  p.rotor_inertia_kg_m2 = 0.0131;
+  p.screw_inertia_kg_m2 = 2.0;
+  p.gear = machine::gearbox_helical(20, 2);
+  p.coupling = {true, 2e4, 20};
+  p.screw_bearing = {"screw", true, 500.0, 0, 0, false, 0, 1e-2};  // a blocked screw: 500 N m of friction
+  for (auto kind : {machine::TorqueLimiterKind::slip_clutch, machine::TorqueLimiterKind::shear_pin}) {
+    p.limiter = {kind, 150.0};
+    machine::ShaftTrain t(p);
+    double peak = 0;
+    const double h = t.max_step_s();
+    for (int k = 0; k < 20000; ++k) {
+      t.step(h, 20.0, 0.0);  // 20 N m x 20 x 0.94 = 376 N m would reach the screw
+      peak = std::max(peak, std::fabs(t.coupling_torque_Nm()));
+    }
+    EXPECT_LE(peak, 150.0 * (1 + 1e-9));
+    EXPECT_LT(std::fabs(t.screw_speed_rad_s()), 0.01) << "the screw stays blocked";
+    if (kind == machine::TorqueLimiterKind::slip_clutch) {
+      EXPECT_GT(t.limiter_slip_rad(), 1.0) << "the clutch slips";
+      EXPECT_GT(t.energy().clutch_slip_loss_J, 0);
+    } else {
+      EXPECT_TRUE(t.limiter_broken());
+      EXPECT_EQ(t.coupling_torque_Nm(), 0.0);
+    }
+  }
+}
+
 TEST(ShaftTrain, BadParametersAreRefused) {
   machine::ShaftTrainParams p;
-  p.gear_ratio = 0;
+  p.gear.ratio = 0;
   try {
     machine::ShaftTrain t(p);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gear ratio must be > 0"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("ratio"), std::string::npos) << e.what();
   }
 }
 
