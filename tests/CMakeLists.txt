@@ -13,7 +13,7 @@ foreach(src ${AUGUR_TEST_SOURCES})
     endif()
   endforeach()
   target_compile_definitions(${name} PRIVATE
-    AUGUR_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference/data"
+    AUGUR_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
     AUGUR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AUGUR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit

@@ -36,7 +36,7 @@ struct Result {
 };
 
 Result run(double omega_rad_s, double t_end_s) {
-  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/../shared/cad/fish_feeder_auger.stl";
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/assets/third_party/fish_feeder/fish_feeder_auger.stl";
   const double d_p = 0.002;
   auto auger = std::make_shared<TriMesh>(g::load_cad(file, 1e-3));
   const g::MeshReport rep = g::inspect(*auger, {.particle_diameter_m = d_p, .axis = {}, .find_axis = true});

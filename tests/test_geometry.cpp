@@ -27,8 +27,8 @@ using augur::dem::TriMesh;
 namespace {
 
 const std::string kSrc = AUGUR_SOURCE_DIR;
-const std::string kFish = kSrc + "/../shared/cad/fish_feeder_auger.stl";
-const std::string kFishBody = kSrc + "/../shared/cad/fish_feeder_body.stl";
+const std::string kFish = kSrc + "/assets/third_party/fish_feeder/fish_feeder_auger.stl";
+const std::string kFishBody = kSrc + "/assets/third_party/fish_feeder/fish_feeder_body.stl";
 
 std::string tmp(const std::string& name) {
   const auto dir = std::filesystem::path(AUGUR_BINARY_DIR) / "test_geometry";
