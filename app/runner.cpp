@@ -348,7 +348,7 @@ class Runner {
             {"outlets", outlets},
             {"walls_final", walls},
             {"state_hash", std::string(hash)}});
-    if (backlog > 1e-3 * std::max(L.inserted_kg, 1e-30))
+    if (backlog > 0.05 * std::max(L.inserted_kg, 1e-30))
       std::fprintf(stderr, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n", backlog);
     if (L.lost > 0)
       std::fprintf(stderr, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",

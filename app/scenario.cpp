@@ -329,6 +329,26 @@ dem::WallMotion read_motion(Obj& w) {
   return m;
 }
 
+
+// pose: {rotation: {axis: [x, y, z], angle_deg: a}, translation_m: [x, y, z]}:
+// where a CAD part sits in the scenario (rotation about the file's origin, then translation).
+dem::TriMesh place_mesh(Obj& w, const dem::TriMesh& in) {
+  Obj pose = w.child("pose", true);
+  augur::Quat q;
+  if (pose.has("rotation")) {
+    Obj r = pose.child("rotation", true);
+    const Vec3 axis = r.direction("axis", {}, true);
+    const double deg = r.num("angle_deg", "an angle (degrees)", any);
+    q = augur::Quat::from_axis_angle(axis, deg * std::numbers::pi / 180);
+    r.finish();
+  }
+  const Vec3 t = pose.vec3("translation_m", {});
+  pose.finish();
+  std::vector<Vec3> v = in.vertices();
+  for (Vec3& x : v) x = augur::rotate(q, x) + t;
+  return dem::TriMesh(std::move(v), in.triangles());
+}
+
 void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_dir) {
   std::set<std::string> names;
   for (Obj& w : root.list("walls")) {
@@ -421,6 +441,7 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
                            " problem(s), first: " + is.what + " (triangle " + std::to_string(is.triangle) +
                            "); repair it in a mesh tool");
       }
+      if (w.has("pose")) *mesh = place_mesh(w, *mesh);
       wall = dem::Wall::from_mesh(name, mesh, mat);
       wall.moment_point = {};
     }

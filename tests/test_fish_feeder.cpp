@@ -142,3 +142,64 @@ TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
   EXPECT_LT(L.lost, 5) << "particles escaped the housing";
   EXPECT_GT(r.drive_torque_Nm, 0) << "the bed must resist the auger's rotation";
 }
+
+// The same auger in its own housing (fish_feeder_body.stl placed by the
+// scenario's pose), driven by a 12 V DC gear motor through the Bullet drive
+// train: material fed through the slot leaves through the discharge hole, the
+// bed resists the auger (negative DEM torque about the axis), and the motor
+// draws more than its no-load current.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/runner.hpp"
+#include "app/scenario.hpp"
+
+TEST(FishFeeder, ScenarioWithItsOwnHousingAndDcMotor) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/fish_feeder.yaml";
+  const augur::app::Scenario sc = augur::app::load_scenario(file, {"time.end_s=1.3", "output.snapshot_interval_s=0"});
+  const auto dir = std::filesystem::temp_directory_path() / ("augur_fish_" + std::to_string(::getpid()));
+  augur::app::RunOptions opt;
+  opt.out_dir = dir.string();
+  opt.threads = 2;
+  opt.progress = false;
+  ASSERT_EQ(augur::app::run_scenario(sc, opt), 0);
+  std::ifstream in(dir / "series.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  auto col = [&](const std::string& n) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i].rfind(n, 0) == 0) return i;
+    ADD_FAILURE() << "no column " << n;
+    return std::size_t{0};
+  };
+  const std::size_t it = col("time_s"), iq = col("shaft_torque_dem_Nm"), ii = col("motor_current_A"),
+                    id = col("outlet.discharge.discharged_kg"), il = col("mass_lost_kg"), iin = col("mass_inserted_kg");
+  double torque = 0, current = 0, discharged = 0, lost = 0, inserted = 0;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    discharged = v[id];
+    lost = v[il];
+    inserted = v[iin];
+    if (v[it] < 0.8) continue;
+    torque += v[iq];
+    current += v[ii];
+    ++n;
+  }
+  std::filesystem::remove_all(dir);
+  ASSERT_GT(n, 10);
+  torque /= n;
+  current /= n;
+  // no-load current: bearing friction 1e-4 N m / (30 x 0.8) / 0.02 N m/A = 0.21 mA
+  EXPECT_GT(discharged, 0.1 * inserted) << "material leaves through the discharge hole";
+  EXPECT_LT(lost, 0.02 * inserted) << "almost nothing escapes the housing";
+  EXPECT_LT(torque, 0) << "the bed resists the auger";
+  EXPECT_GT(current, 0.21e-3) << "the motor carries the load";
+  EXPECT_LT(current, 0.6) << "far below the 6 A stall current";
+}
