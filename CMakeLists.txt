@@ -28,7 +28,9 @@ target_compile_options(augur_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   $<$<BOOL:${AUGUR_WERROR}>:-Werror>
   $<$<CONFIG:Release,RelWithDebInfo>:-O3 -fno-math-errno>
-  $<$<BOOL:${AUGUR_NATIVE}>:-march=native>)
+  $<$<BOOL:${AUGUR_NATIVE}>:-march=native>
+  # GCC 12 reports a false "maybe uninitialized" inside its own AVX-512 intrinsics when Eigen inlines them
+  $<$<BOOL:${AUGUR_NATIVE}>:-Wno-maybe-uninitialized>)
 # floating point stays strict IEEE (no -ffast-math): results are bitwise reproducible.
 
 add_subdirectory(dem)

@@ -43,13 +43,6 @@ struct SignalGuard {
   }
 };
 
-std::string hex(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%a", x);
-  return buf;
-}
-double unhex(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
-
 std::string clock_text(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
   const long t = std::lround(s);
@@ -129,6 +122,8 @@ class Runner {
     sim_->refresh_forces();
     if (coupling_) coupling_->begin();
     fs::create_directories(dir_);
+    // a new run: nothing of an earlier run in this folder may be resumed or read as this one's
+    for (const char* f : {"checkpoint.bin", "checkpoint.json", "summary.json"}) fs::remove(dir_ / f);
     io::write_file_atomic(dir_ / "scenario.yaml", sc_.text);
     io::write_file_atomic(dir_ / "source_path.txt", fs::absolute(sc_.path).string());
     out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, series_columns(sc_)));
@@ -141,20 +136,21 @@ class Runner {
   int resume() {
     std::vector<double> extra;
     const dem::State s = read_checkpoint((dir_ / "checkpoint.bin").string(), &extra);
-    YAML::Node meta = YAML::LoadFile((dir_ / "checkpoint.json").string());
     sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
     make_machine();
     sim_->set_threads(opt_.threads);
     sim_->restore(s);
+    // extra: the runner's row memory (1 + outlets), then the machine (15 + 8 + 13)
+    const std::size_t nrun = 1 + sc_.model.outlets.size(), nmach = coupling_ ? 36 : 0;
+    if (extra.size() != nrun + nmach) throw std::runtime_error("checkpoint.bin does not match this scenario (outlets or machine differ)");
+    last_row_time_s_ = extra[0];
+    last_outlet_kg_.assign(extra.begin() + 1, extra.begin() + static_cast<long>(nrun));
     if (coupling_) {
-      if (extra.size() != 36) throw std::runtime_error("checkpoint.bin holds no drive-train state for this scenario's machine");
-      train_->load(std::vector<double>(extra.begin(), extra.begin() + 15));
-      coupling_->load(std::vector<double>(extra.begin() + 15, extra.begin() + 23));
-      load_drive(std::vector<double>(extra.begin() + 23, extra.end()));
+      const auto m = extra.begin() + static_cast<long>(nrun);
+      train_->load(std::vector<double>(m, m + 15));
+      coupling_->load(std::vector<double>(m + 15, m + 23));
+      load_drive(std::vector<double>(m + 23, extra.end()));
     }
-    last_row_time_s_ = unhex(meta["last_row_time_s"].as<std::string>());
-    for (const auto& v : meta["last_outlet_kg"]) last_outlet_kg_.push_back(unhex(v.as<std::string>()));
-    if (last_outlet_kg_.size() != sc_.model.outlets.size()) throw std::runtime_error("checkpoint.json does not match the scenario");
     out_.emplace(io::RunOutput::reopen(dir_, s.step));
     std::fprintf(stderr, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(),
                  static_cast<long long>(s.step), s.time_s);
@@ -276,22 +272,37 @@ class Runner {
 
   void checkpoint() {
     out_->flush();
-    std::vector<double> extra;
+    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra_state());
+    io::write_json(dir_ / "checkpoint.json",
+                   io::JsonValue::Object{{"step", sim_->state().step},
+                                         {"time_s", sim_->state().time_s},
+                                         {"threads", opt_.threads}});
+  }
+
+  // Everything beyond the DEM state that the future depends on (checkpoint and state hash).
+  std::vector<double> extra_state() const {
+    std::vector<double> extra{last_row_time_s_};
+    extra.insert(extra.end(), last_outlet_kg_.begin(), last_outlet_kg_.end());
     if (coupling_) {
-      extra = train_->save();
+      const std::vector<double> t = train_->save();
+      extra.insert(extra.end(), t.begin(), t.end());
       const std::vector<double> c = coupling_->save(), d = save_drive();
       extra.insert(extra.end(), c.begin(), c.end());
       extra.insert(extra.end(), d.begin(), d.end());
     }
-    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra);
-    io::JsonValue::Array outlets;
-    for (double x : last_outlet_kg_) outlets.emplace_back(hex(x));
-    io::write_json(dir_ / "checkpoint.json",
-                   io::JsonValue::Object{{"step", sim_->state().step},
-                                         {"time_s", sim_->state().time_s},
-                                         {"threads", opt_.threads},
-                                         {"last_row_time_s", hex(last_row_time_s_)},
-                                         {"last_outlet_kg", outlets}});
+    return extra;
+  }
+
+  // FNV-1a over the DEM state hash and the extra state: equal hashes, bitwise-equal runs.
+  std::uint64_t full_hash() const {
+    std::uint64_t h = sim_->state_hash();
+    const std::vector<double> x = extra_state();
+    const auto* c = reinterpret_cast<const unsigned char*>(x.data());
+    for (std::size_t k = 0; k < x.size() * sizeof(double); ++k) {
+      h ^= c[k];
+      h *= 1099511628211ULL;
+    }
+    return h;
   }
 
   void write_summary(const std::string& status, double wall_s, double particle_steps, std::int64_t steps) {
@@ -314,7 +325,7 @@ class Runner {
                                                {"torque_Nm", io::JsonValue::Array{l.torque_Nm.x, l.torque_Nm.y, l.torque_Nm.z}}});
     }
     char hash[32];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim_->state_hash()));
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(full_hash()));
     const StepBound& b = sc_.step_bound;
     io::write_summary_json(
         dir_ / "summary.json",
@@ -347,12 +358,67 @@ class Runner {
                                    {"inlet_backlog_kg", backlog}}},
             {"outlets", outlets},
             {"walls_final", walls},
+            {"machine", machine_summary()},
             {"state_hash", std::string(hash)}});
     if (backlog > 0.05 * std::max(L.inserted_kg, 1e-30))
       std::fprintf(stderr, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n", backlog);
     if (L.lost > 0)
       std::fprintf(stderr, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",
                    static_cast<long long>(L.lost), L.lost_kg);
+  }
+
+  // Steady-state means of the drive's series over the second half of the run,
+  // read back from series.csv (so a resumed run gives the same figures).
+  io::JsonValue machine_summary() {
+    if (!coupling_) return nullptr;
+    out_->flush();
+    std::ifstream in(dir_ / "series.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> names;
+    {
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) names.push_back(c.substr(0, c.find(' ')));
+    }
+    const std::vector<std::pair<std::string, std::string>> keys = {
+        {"shaft_speed_rpm", "shaft_speed_rpm"},       {"shaft_torque_Nm", "coupling_torque_Nm"},
+        {"shaft_torque_dem_Nm", "shaft_torque_dem_Nm"}, {"motor_torque_Nm", "motor_torque_Nm"},
+        {"motor_current_A", "motor_current_A"},       {"mechanical_power_W", "mechanical_power_W"},
+        {"electrical_power_W", "electrical_power_W"}};
+    auto index = [&](const std::string& n) {
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i] == n) return static_cast<long>(i);
+      return -1L;
+    };
+    const double t0 = 0.5 * sc_.end_s;
+    std::vector<double> sum(keys.size(), 0.0);
+    long n = 0;
+    const long it = index("time_s");
+    const long iout = sc_.model.outlets.empty() ? -1 : index("outlet." + sc_.model.outlets[0].name + ".discharged_kg");
+    double first_t = 0, first_kg = 0, last_t = 0, last_kg = 0;
+    while (std::getline(in, line)) {
+      std::vector<double> v;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
+      if (it < 0 || static_cast<std::size_t>(it) >= v.size() || v[it] < t0) continue;
+      for (std::size_t k = 0; k < keys.size(); ++k) {
+        const long i = index(keys[k].second);
+        if (i >= 0 && static_cast<std::size_t>(i) < v.size()) sum[k] += v[i];
+      }
+      if (n == 0) {
+        first_t = v[it];
+        first_kg = iout >= 0 ? v[iout] : 0;
+      }
+      last_t = v[it];
+      last_kg = iout >= 0 ? v[iout] : 0;
+      ++n;
+    }
+    io::JsonValue::Object o{{"window_s", io::JsonValue::Array{t0, sc_.end_s}}, {"rows", static_cast<std::int64_t>(n)}};
+    for (std::size_t k = 0; k < keys.size(); ++k) o.emplace_back(keys[k].first, n ? sum[k] / static_cast<double>(n) : 0.0);
+    o.emplace_back("mass_flow_kg_s", last_t > first_t ? (last_kg - first_kg) / (last_t - first_t) : 0.0);
+    o.emplace_back("drive_tripped", drive_out_.tripped);
+    o.emplace_back("limiter_broken", train_->limiter_broken());
+    return o;
   }
 
   void make_machine() {

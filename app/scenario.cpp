@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -199,6 +200,15 @@ bool fs_exists(const std::filesystem::path& p) {
   return std::filesystem::exists(p, ec);
 }
 
+// Names become time-series columns (wall.NAME.force_x_N, outlet.NAME.mass_flow_kg_s).
+constexpr const char* kNameRule = "a name of letters, digits and _ . + - (it becomes a column name)";
+bool valid_name(const std::string& n) {
+  if (n.empty()) return false;
+  for (char c : n)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '+' || c == '-')) return false;
+  return true;
+}
+
 const auto positive = [](double x) { return x > 0; };
 const auto non_negative = [](double x) { return x >= 0; };
 const auto any = [](double) { return true; };
@@ -354,6 +364,7 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
   for (Obj& w : root.list("walls")) {
     const std::string type = w.choice("type", "", {"plane", "cylinder", "mesh", "box", "screw", "housing"});
     const std::string name = w.str("name", "", true);
+    if (!valid_name(name)) w.fail("name", kNameRule);
     if (!names.insert(name).second) w.fail("name", "a wall name not used before");
     const int mat = read_material_ref(w, model.materials);
     if (type == "box") {
@@ -362,6 +373,9 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
       for (int d = 0; d < 3; ++d)
         if (!(hi[d] > lo[d])) w.fail("hi_m", "every component larger than lo_m's");
       const char* axes = "xyz";
+      for (int d = 0; d < 3; ++d)
+        for (const char* side : {"-", "+"})
+          if (!names.insert(name + "." + axes[d] + side).second) w.fail("name", "a name whose box faces (NAME.x-, ...) are not taken");
       for (int d = 0; d < 3; ++d) {
         Vec3 n;
         n[d] = 1;
@@ -624,13 +638,14 @@ void read_induction(Obj& d, MachineSpec& ms) {
   const double V = drive.motor.V_line_rated_V, f = drive.motor.f_rated_Hz;
   Obj st = d.child("starter", false);
   const std::string type = st.choice("type", "direct", {"direct", "star_delta", "vfd"});
+  const double t_on = st.num("start_s", ms.start_s, "a time >= 0 (s; default drive.start_s)", non_negative);
   if (type == "direct") {
-    drive.starter = machine::DirectOnLine{V, f, st.num("start_s", 0.0, "a time >= 0 (s)", non_negative)};
+    drive.starter = machine::DirectOnLine{V, f, t_on};
   } else if (type == "star_delta") {
     machine::StarDelta sd;
     sd.V_line_V = V;
     sd.f_Hz = f;
-    sd.t_on_s = st.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+    sd.t_on_s = t_on;
     sd.switch_speed_rad_s = st.num("switch_speed_rpm", 1e300, "a motor speed > 0 (rev/min)", positive) * 2 * std::numbers::pi / 60;
     sd.switch_time_s = st.num("switch_time_s", 1e300, "a time > 0 (s)", positive);
     sd.dead_time_s = st.num("dead_time_s", 0.0, "a time >= 0 (s)", non_negative);
@@ -643,7 +658,7 @@ void read_induction(Obj& d, MachineSpec& ms) {
     v.f_target_Hz = st.num("frequency_Hz", f, "a frequency > 0 (Hz)", positive);
     v.ramp_time_s = st.num("ramp_s", 5.0, "a ramp time >= 0 (s)", non_negative);
     v.V_boost_V = st.num("boost_V", 0.0, "a boost voltage >= 0 (V)", non_negative);
-    v.t_on_s = st.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
+    v.t_on_s = t_on;
     drive.starter = v;
   }
   st.finish();
@@ -753,7 +768,7 @@ void read_machine(Obj& root, Scenario& sc) {
     if (ms.drive != "speed") read_protection(d, ms.motor.protection);
     // the rotor side of the train: motor rotor plus gearbox input, if given apart
     ms.train.rotor_inertia_kg_m2 = d.num("rotor_inertia_kg_m2", rotor_J,
-                                         "the rotor-side moment of inertia > 0 (kg m^2; motor + gearbox reflected)", positive);
+                                         "the motor rotor's moment of inertia > 0 (kg m^2; the gearbox's input_inertia_kg_m2 and output_inertia_kg_m2 are added to it)", positive);
     if (!(ms.train.rotor_inertia_kg_m2 > 0)) d.fail("rotor_inertia_kg_m2", "the rotor-side moment of inertia > 0 (kg m^2)");
     try {
       if (ms.drive != "speed") machine::validate(ms.motor);
@@ -789,8 +804,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     sc.text = text;
   }
   Obj root(src, doc, "");
-  const std::int64_t version = root.integer("augur", -1, 1, 1);
-  if (version != 1) root.fail("augur", "the scenario format version: augur: 1 (required)");
+  const std::int64_t version = root.integer("augur", -1, std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+  if (version != 1) root.fail("augur", "the scenario format version this program reads: augur: 1 (required)");
   sc.name = root.str("name", std::filesystem::path(path).stem().string());
   sc.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   dem::Model& m = sc.model;
@@ -915,6 +930,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   for (Obj& o : root.list("outlets")) {
     dem::Outlet out;
     out.name = o.str("name", "outlet" + std::to_string(m.outlets.size()));
+    if (!valid_name(out.name)) o.fail("name", kNameRule);
     if (!names.insert(out.name).second) o.fail("name", "a name not used before");
     out.region = read_region(o, "region");
     o.finish();

@@ -155,15 +155,21 @@ TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 
-TEST(FishFeeder, ScenarioWithItsOwnHousingAndDcMotor) {
+struct FeederRun {
+  double torque = 0, current = 0, discharged = 0, lost = 0, inserted = 0;
+};
+
+FeederRun run_feeder(const std::vector<std::string>& extra) {
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/fish_feeder.yaml";
-  const augur::app::Scenario sc = augur::app::load_scenario(file, {"time.end_s=1.3", "output.snapshot_interval_s=0"});
+  std::vector<std::string> sets = {"time.end_s=1.3", "output.snapshot_interval_s=0"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  const augur::app::Scenario sc = augur::app::load_scenario(file, sets);
   const auto dir = std::filesystem::temp_directory_path() / ("augur_fish_" + std::to_string(::getpid()));
   augur::app::RunOptions opt;
   opt.out_dir = dir.string();
   opt.threads = 2;
   opt.progress = false;
-  ASSERT_EQ(augur::app::run_scenario(sc, opt), 0);
+  EXPECT_EQ(augur::app::run_scenario(sc, opt), 0);
   std::ifstream in(dir / "series.csv");
   std::string line;
   std::getline(in, line);
@@ -193,13 +199,25 @@ TEST(FishFeeder, ScenarioWithItsOwnHousingAndDcMotor) {
     ++n;
   }
   std::filesystem::remove_all(dir);
-  ASSERT_GT(n, 10);
-  torque /= n;
-  current /= n;
+  EXPECT_GT(n, 10);
+  return {torque / std::max(n, 1), current / std::max(n, 1), discharged, lost, inserted};
+}
+
+TEST(FishFeeder, ScenarioWithItsOwnHousingAndDcMotor) {
+  const FeederRun r = run_feeder({});
+  const double torque = r.torque, current = r.current, discharged = r.discharged, lost = r.lost, inserted = r.inserted;
   // no-load current: bearing friction 1e-4 N m / (30 x 0.8) / 0.02 N m/A = 0.21 mA
   EXPECT_GT(discharged, 0.1 * inserted) << "material leaves through the discharge hole";
   EXPECT_LT(lost, 0.02 * inserted) << "almost nothing escapes the housing";
   EXPECT_LT(torque, 0) << "the bed resists the auger";
   EXPECT_GT(current, 0.21e-3) << "the motor carries the load";
   EXPECT_LT(current, 0.6) << "far below the 6 A stall current";
+}
+
+// The same at a prescribed speed (the ideal speed source, as codes that prescribe rotation do).
+TEST(FishFeeder, ScenarioWithItsOwnHousingAtPrescribedSpeed) {
+  const FeederRun r = run_feeder({"machine.drive={type: speed, rpm: 191, ramp_s: 0.05, start_s: 0.1, rotor_inertia_kg_m2: 1.0e-6}"});
+  EXPECT_GT(r.discharged, 0.1 * r.inserted);
+  EXPECT_LT(r.lost, 0.02 * r.inserted);
+  EXPECT_LT(r.torque, 0) << "positive drive torque: the bed resists the auger";
 }
