@@ -31,7 +31,10 @@ target_compile_options(augur_options INTERFACE
   $<$<BOOL:${AUGUR_NATIVE}>:-march=native>
   # GCC 12 reports a false "maybe uninitialized" inside its own AVX-512 intrinsics when Eigen inlines them
   $<$<BOOL:${AUGUR_NATIVE}>:-Wno-maybe-uninitialized>)
-# floating point stays strict IEEE (no -ffast-math): results are bitwise reproducible.
+# floating point stays strict IEEE (no -ffast-math, and no contraction of a*b+c into
+# fused multiply-adds, which GCC does by default for C++): results are bitwise
+# reproducible, and the same with or without -march=native.
+target_compile_options(augur_options INTERFACE -ffp-contract=off)
 
 add_subdirectory(dem)
 add_subdirectory(io)

@@ -322,7 +322,7 @@ TEST(Cli, ExitCodesAndHelp) {
 TEST(Cli, SigtermKeepsWhatWasComputed) {
   const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
   const fs::path d = scratch("sigterm");
-  std::ofstream(d / "case.yaml") << replace(kBase, "  end_s: 0.01", "  end_s: 0.3");
+  std::ofstream(d / "case.yaml") << replace(kBase, "  end_s: 0.01", "  end_s: 1.0");
   const std::string out = (d / "run").string(), whole = (d / "whole").string();
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -330,7 +330,14 @@ TEST(Cli, SigtermKeepsWhatWasComputed) {
     execl(augur.c_str(), augur.c_str(), "run", (d / "case.yaml").c_str(), "--out", out.c_str(), "--quiet", nullptr);
     _exit(99);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // signal once the run is well under way (some rows written), long before its end
+  for (int k = 0; k < 3000; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::ifstream csv(fs::path(out) / "series.csv");
+    int lines = 0;
+    for (std::string l; std::getline(csv, l);) ++lines;
+    if (lines > 60) break;
+  }
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
