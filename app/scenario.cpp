@@ -359,7 +359,14 @@ dem::TriMesh place_mesh(Obj& w, const dem::TriMesh& in) {
   return dem::TriMesh(std::move(v), in.triangles());
 }
 
-void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_dir) {
+// Where each mesh wall was given (index into model.walls, its line, its source), for size checks.
+struct MeshOrigin {
+  std::size_t wall;
+  int line;
+  std::string what;
+};
+
+void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_dir, std::vector<MeshOrigin>& meshes) {
   std::set<std::string> names;
   for (Obj& w : root.list("walls")) {
     const std::string type = w.choice("type", "", {"plane", "cylinder", "mesh", "box", "screw", "housing"});
@@ -462,6 +469,8 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
     wall.moment_point = w.vec3("moment_point_m", wall.moment_point);
     wall.motion = read_motion(w);
     w.finish();
+    if (wall.kind == dem::Wall::Kind::mesh)
+      meshes.push_back({model.walls.size(), w.line(), type == "mesh" ? w.str("file", "") : type + " parameters"});
     model.walls.push_back(std::move(wall));
   }
 }
@@ -876,7 +885,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     d.finish();
   }
   m.gravity_m_s2 = root.vec3("gravity_m_s2", {0, 0, -9.81});
-  read_walls(root, m, std::filesystem::path(path).parent_path());
+  std::vector<MeshOrigin> meshes;
+  read_walls(root, m, std::filesystem::path(path).parent_path(), meshes);
 
   // particles: fills, inlets, outlets
   double rmax = 0, rmin = 1e300, vmax = 0;
@@ -938,6 +948,25 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   }
   if (used.empty()) root.fail("fill", "at least one fill or inlet that creates particles");
   m.max_radius_m = rmax;
+  // a mesh must be of a size the particles can meet: not far smaller than one
+  // particle, not thousands of kilometres of particles across, not finer than
+  // a hundredth of a particle on average (a wrong unit scale does all three)
+  for (const MeshOrigin& mo : meshes) {
+    const dem::TriMesh& tm = *m.walls[mo.wall].mesh;
+    const Vec3 ext = tm.bounds_hi() - tm.bounds_lo();
+    const double size = std::max({ext.x, ext.y, ext.z});
+    auto fail = [&](const std::string& why) {
+      throw ScenarioError(path + ":" + std::to_string(mo.line) + ": walls: '" + m.walls[mo.wall].name + "' (" + mo.what +
+                          "): " + why + "; check unit_scale (file units to metres) or the particle sizes");
+    };
+    std::ostringstream d;
+    d.precision(3);
+    d << "the mesh is " << size << " m across and the particles " << 2 * rmin << "-" << 2 * rmax << " m";
+    if (size < 2 * rmin) fail(d.str() + ": far too small for the particles");
+    if (size > 1e4 * 2 * rmax) fail(d.str() + ": far too large for the particles");
+    if (tm.mean_edge_length() < 0.01 * 2 * rmin)
+      fail("its mean triangle edge (" + std::to_string(tm.mean_edge_length()) + " m) is below a hundredth of the smallest particle");
+  }
 
   // neighbour search
   {

@@ -171,6 +171,40 @@ TEST(ScenarioLoader, BadMeshesAreNamed) {
   }
 }
 
+// Parametric screws and housings named in the scenario are built at load time;
+// a mesh in the wrong unit is refused with the wall's line.
+TEST(ScenarioLoader, ParametricGeometryAndMeshSize) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_conveyor.yaml";
+  const Scenario sc = augur::app::load_scenario(file);
+  ASSERT_GE(sc.model.walls.size(), 2u);
+  EXPECT_EQ(sc.model.walls[0].kind, augur::dem::Wall::Kind::mesh);
+  EXPECT_GT(sc.model.walls[0].mesh->num_triangles(), 1000u);
+  EXPECT_EQ(sc.model.walls[0].mesh->num_open_edges(), 0);
+  EXPECT_NEAR(sc.model.walls[0].mesh->bounds_hi().x - sc.model.walls[0].mesh->bounds_lo().x, 0.234, 1e-9);
+  auto msg = [&](const std::vector<std::string>& sets) {
+    try {
+      augur::app::load_scenario(file, sets);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(msg({"walls[0].params.pitch_m=-1"}).find("walls[0].params"), std::string::npos);
+  EXPECT_NE(msg({"walls[0].params.pich_m=0.05"}).find("pich_m"), std::string::npos);
+  // the fish feeder's STL in metres instead of millimetres: 1000 times too large
+  const std::string ff = std::string(AUGUR_SOURCE_DIR) + "/scenarios/fish_feeder.yaml";
+  const std::string e1 = [&] {
+    try {
+      augur::app::load_scenario(ff, {"walls[0].unit_scale=1"});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  }();
+  EXPECT_NE(e1.find("fish_feeder.yaml:24: walls: 'body'"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("far too large for the particles; check unit_scale"), std::string::npos) << e1;
+}
+
 TEST(ScenarioLoader, SetOverridesAndItsErrors) {
   const Scenario sc = parse_scenario(kBase, "case.yaml", {"time.end_s=0.02", "materials[0].poisson_ratio=0.25"});
   EXPECT_DOUBLE_EQ(sc.end_s, 0.02);
