@@ -72,8 +72,12 @@ void validate(const ScrewParams& p) {
   if (flight_len < p.flight_thickness_m + 0.05 * pmin)
     bad("length_m", "too short for a flight after the margins and the cut-out (flight_cutout_m)");
   const double e = effective_edge(p);
-  if (p.outer_diameter_m / e > 2000 || p.length_m / e > 1e5 || (p.outer_diameter_m / e) * (p.length_m / e) > 4e6)
-    bad("target_edge_m", "too small for the screw size (more than 2000 edges around, or about 1e7 triangles): raise it");
+  // quads: columns around x (shaft rows along the length + both faces of every flight turn)
+  const double around = std::numbers::pi * p.outer_diameter_m / e;
+  const double turns = p.length_m / pmin * p.starts;
+  const double quads = around * (p.length_m / e + 2 * turns * 0.5 * (p.outer_diameter_m - p.shaft_diameter_m) / e);
+  if (p.outer_diameter_m / e > 2000 || p.length_m / e > 1e5 || quads > 5e5)
+    bad("target_edge_m", "too small for the screw size (more than 2000 edges around, or about 1e6 triangles): raise it");
 }
 
 dem::TriMesh make_screw(const ScrewParams& p) {
