@@ -191,6 +191,8 @@ TEST(ScenarioLoader, ParametricGeometryAndMeshSize) {
   };
   EXPECT_NE(msg({"walls[0].params.pitch_m=-1"}).find("walls[0].params"), std::string::npos);
   EXPECT_NE(msg({"walls[0].params.pich_m=0.05"}).find("pich_m"), std::string::npos);
+  // found by the fuzzer: a number of starts far outside int was cast before the range check
+  EXPECT_NE(msg({"walls[0].params.starts=1.0e108"}).find("expected 1, 2 or 3"), std::string::npos);
   // found by the fuzzer: a 1 m screw meshed at 4 mm took over 10 s to build; refused up front now
   EXPECT_NE(msg({"walls[0].params.outer_diameter_m=1.06"}).find("about 1e6 triangles): raise it"), std::string::npos)
       << msg({"walls[0].params.outer_diameter_m=1.06"});
