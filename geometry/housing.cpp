@@ -72,7 +72,8 @@ void validate(const HousingParams& p) {
   if (r.hop > 0 && (r.in0 < 2 * r.w || r.in1 + r.w > r.out0 - r.w || r.inW + 2 * r.w >= 1.9 * r.Ri))
     bad("hopper_height_m", "the hopper walls do not fit round the inlet: move or narrow the inlet");
   if (r.trough && r.H < 0.2 * r.Ri) bad("trough_height_m", "must be at least a fifth of the inner radius");
-  if (r.Ri / r.te > 2000 || r.L / r.te > 1e5 || (r.Ri / r.te) * (r.L / r.te) > 3e5)
+  if (r.Ri / r.te > 2000 || r.L / r.te > 1e5 || (r.Ri / r.te) * (r.L / r.te) > 3e5 ||
+      (r.Ri / r.te) * (r.Ri / r.te) > 2e4)  // end plates
     bad("target_edge_m", "too small for the housing size (about 1e6 triangles or more): raise it");
 }
 

@@ -76,7 +76,7 @@ void validate(const ScrewParams& p) {
   const double around = std::numbers::pi * p.outer_diameter_m / e;
   const double turns = p.length_m / pmin * p.starts;
   const double quads = around * (p.length_m / e + 2 * turns * 0.5 * (p.outer_diameter_m - p.shaft_diameter_m) / e);
-  if (p.outer_diameter_m / e > 2000 || p.length_m / e > 1e5 || quads > 5e5)
+  if (p.outer_diameter_m / e > 2000 || p.length_m / e > 1e5 || quads > 2e5)
     bad("target_edge_m", "too small for the screw size (more than 2000 edges around, or about 1e6 triangles): raise it");
 }
 

@@ -191,6 +191,9 @@ TEST(ScenarioLoader, ParametricGeometryAndMeshSize) {
   };
   EXPECT_NE(msg({"walls[0].params.pitch_m=-1"}).find("walls[0].params"), std::string::npos);
   EXPECT_NE(msg({"walls[0].params.pich_m=0.05"}).find("pich_m"), std::string::npos);
+  // found by the fuzzer: a housing a metre wide meshed at 4 mm (its end plates) took over 10 s
+  EXPECT_NE(msg({"walls[1].params.clearance_m=1.004"}).find("too small for the housing size"), std::string::npos)
+      << msg({"walls[1].params.clearance_m=1.004"});
   // found by the fuzzer: a number of starts far outside int was cast before the range check
   EXPECT_NE(msg({"walls[0].params.starts=1.0e108"}).find("expected 1, 2 or 3"), std::string::npos);
   // found by the fuzzer: a 1 m screw meshed at 4 mm took over 10 s to build; refused up front now
