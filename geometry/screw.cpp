@@ -349,7 +349,7 @@ ScrewParams screw_params_from_map(const std::map<std::string, std::string>& kv) 
   if (auto v = get("length_m")) p.length_m = num("length_m", *v);
   if (auto v = get("starts")) {
     const double s = num("starts", *v);
-    if (!(s >= 1 && s <= 3) || s != std::floor(s)) bad("starts", "expected 1, 2 or 3");  // before the cast to int
+    if (!(s >= 1 && s <= 3) || s != std::floor(s)) bad("starts", "must be 1, 2 or 3");  // before the cast to int
     p.starts = static_cast<int>(s);
   }
   if (auto v = get("hand")) {

@@ -195,7 +195,7 @@ TEST(ScenarioLoader, ParametricGeometryAndMeshSize) {
   EXPECT_NE(msg({"walls[1].params.clearance_m=1.004"}).find("too small for the housing size"), std::string::npos)
       << msg({"walls[1].params.clearance_m=1.004"});
   // found by the fuzzer: a number of starts far outside int was cast before the range check
-  EXPECT_NE(msg({"walls[0].params.starts=1.0e108"}).find("expected 1, 2 or 3"), std::string::npos);
+  EXPECT_NE(msg({"walls[0].params.starts=1.0e108"}).find("must be 1, 2 or 3"), std::string::npos);
   // found by the fuzzer: a 1 m screw meshed at 4 mm took over 10 s to build; refused up front now
   EXPECT_NE(msg({"walls[0].params.outer_diameter_m=1.06"}).find("about 1e6 triangles): raise it"), std::string::npos)
       << msg({"walls[0].params.outer_diameter_m=1.06"});
