@@ -372,45 +372,31 @@ class Runner {
   io::JsonValue machine_summary() {
     if (!coupling_) return nullptr;
     out_->flush();
-    std::ifstream in(dir_ / "series.csv");
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> names;
-    {
-      std::stringstream ss(line);
-      for (std::string c; std::getline(ss, c, ',');) names.push_back(c.substr(0, c.find(' ')));
-    }
+    const io::SeriesTable t = io::read_series_csv(dir_ / "series.csv");
     const std::vector<std::pair<std::string, std::string>> keys = {
         {"shaft_speed_rpm", "shaft_speed_rpm"},       {"shaft_torque_Nm", "coupling_torque_Nm"},
         {"shaft_torque_dem_Nm", "shaft_torque_dem_Nm"}, {"motor_torque_Nm", "motor_torque_Nm"},
         {"motor_current_A", "motor_current_A"},       {"mechanical_power_W", "mechanical_power_W"},
         {"electrical_power_W", "electrical_power_W"}};
-    auto index = [&](const std::string& n) {
-      for (std::size_t i = 0; i < names.size(); ++i)
-        if (names[i] == n) return static_cast<long>(i);
-      return -1L;
-    };
     const double t0 = 0.5 * sc_.end_s;
     std::vector<double> sum(keys.size(), 0.0);
     long n = 0;
-    const long it = index("time_s");
-    const long iout = sc_.model.outlets.empty() ? -1 : index("outlet." + sc_.model.outlets[0].name + ".discharged_kg");
+    const std::size_t none = t.names.size(), it = t.column("time_s");
+    const std::size_t iout = sc_.model.outlets.empty() ? none : t.column("outlet." + sc_.model.outlets[0].name + ".discharged_kg");
     double first_t = 0, first_kg = 0, last_t = 0, last_kg = 0;
-    while (std::getline(in, line)) {
-      std::vector<double> v;
-      std::stringstream ss(line);
-      for (std::string c; std::getline(ss, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
-      if (it < 0 || static_cast<std::size_t>(it) >= v.size() || v[it] < t0) continue;
+    for (const std::vector<double>& v : t.rows) {
+      if (it >= v.size() || v[it] < t0) continue;
       for (std::size_t k = 0; k < keys.size(); ++k) {
-        const long i = index(keys[k].second);
-        if (i >= 0 && static_cast<std::size_t>(i) < v.size()) sum[k] += v[i];
+        const std::size_t i = t.column(keys[k].second);
+        if (i < v.size()) sum[k] += v[i];
       }
+      const double kg = iout < v.size() ? v[iout] : 0.0;
       if (n == 0) {
         first_t = v[it];
-        first_kg = iout >= 0 ? v[iout] : 0;
+        first_kg = kg;
       }
       last_t = v[it];
-      last_kg = iout >= 0 ? v[iout] : 0;
+      last_kg = kg;
       ++n;
     }
     io::JsonValue::Object o{{"window_s", io::JsonValue::Array{t0, sc_.end_s}}, {"rows", static_cast<std::int64_t>(n)}};

@@ -1,5 +1,7 @@
 #include "io/run_output.hpp"
 
+#include <fstream>
+
 #include <hdf5.h>
 
 #include <algorithm>
@@ -466,6 +468,28 @@ void RunOutput::write_xmf() const {
 }
 
 // --- files and JSON -----------------------------------------------------------------
+
+std::size_t SeriesTable::column(std::string_view name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return i;
+  return names.size();
+}
+
+SeriesTable read_series_csv(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path.string() + "'");
+  SeriesTable t;
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) t.names.push_back(c);
+  while (std::getline(in, line)) {
+    std::vector<double>& v = t.rows.emplace_back();
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
+  }
+  return t;
+}
 
 void write_file_atomic(const fs::path& path, std::string_view text) {
   fs::path tmp = path;

@@ -140,4 +140,13 @@ inline void write_summary_json(const std::filesystem::path& path, const JsonValu
 // Atomic text-file write used for run.xmf and the JSON files.
 void write_file_atomic(const std::filesystem::path& path, std::string_view text);
 
+// series.csv read back (summaries, tests): column names and numeric rows.
+struct SeriesTable {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  // index of the column with this name; names.size() if there is none
+  std::size_t column(std::string_view name) const;
+};
+SeriesTable read_series_csv(const std::filesystem::path& path);  // throws std::runtime_error naming the file
+
 }  // namespace augur::io

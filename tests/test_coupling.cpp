@@ -158,11 +158,10 @@ TEST(ShaftTrain, BadParametersAreRefused) {
 // mean is taken over 0.45-0.9 s and compared against 3 standard errors from
 // block averages (blocks of 0.03 s, longer than the torque's correlation time).
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#include "io/run_output.hpp"
 
 namespace {
 
@@ -171,30 +170,14 @@ struct MeanSe {
 };
 
 MeanSe window_mean(const std::filesystem::path& csv, double t0, double t1, double block_s) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) names.push_back(c);
-  }
-  auto col = [&](const std::string& n) {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i].rfind(n, 0) == 0) return i;
-    return names.size();
-  };
-  const std::size_t it = col("time_s"), iq = col("shaft_torque_dem_Nm"), ir = col("shaft_speed_rpm");
+  const augur::io::SeriesTable t = augur::io::read_series_csv(csv);
+  const std::size_t it = t.column("time_s"), iq = t.column("shaft_torque_dem_Nm"), ir = t.column("shaft_speed_rpm");
+  EXPECT_LT(std::max({it, iq, ir}), t.names.size()) << "series.csv lacks a column";
   std::vector<double> blocks;
   double sum = 0, rpm = 0;
   int n = 0, nrpm = 0;
   double block_end = t0 + block_s;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
+  for (const std::vector<double>& v : t.rows) {
     if (v[it] < t0 || v[it] > t1) continue;
     rpm += v[ir];
     ++nrpm;

@@ -149,11 +149,10 @@ TEST(FishFeeder, AugerConveysMaterialToTheOutlet) {
 // bed resists the auger (negative DEM torque about the axis), and the motor
 // draws more than its no-load current.
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#include "io/run_output.hpp"
 
 struct FeederRun {
   double torque = 0, current = 0, discharged = 0, lost = 0, inserted = 0;
@@ -170,26 +169,17 @@ FeederRun run_feeder(const std::vector<std::string>& extra) {
   opt.threads = 2;
   opt.progress = false;
   EXPECT_EQ(augur::app::run_scenario(sc, opt), 0);
-  std::ifstream in(dir / "series.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
-  auto col = [&](const std::string& n) {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i].rfind(n, 0) == 0) return i;
-    ADD_FAILURE() << "no column " << n;
-    return std::size_t{0};
+  const augur::io::SeriesTable t = augur::io::read_series_csv(dir / "series.csv");
+  auto col = [&](const std::string& name) {
+    const std::size_t i = t.column(name);
+    EXPECT_LT(i, t.names.size()) << "no column " << name;
+    return i < t.names.size() ? i : 0;
   };
   const std::size_t it = col("time_s"), iq = col("shaft_torque_dem_Nm"), ii = col("motor_current_A"),
                     id = col("outlet.discharge.discharged_kg"), il = col("mass_lost_kg"), iin = col("mass_inserted_kg");
   double torque = 0, current = 0, discharged = 0, lost = 0, inserted = 0;
   int n = 0;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+  for (const std::vector<double>& v : t.rows) {
     discharged = v[id];
     lost = v[il];
     inserted = v[iin];
