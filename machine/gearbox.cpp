@@ -77,18 +77,19 @@ GearboxFlow gearbox_from_input(const Gearbox& g, double T_in, double w_in) {
   return finish(g, T_in, Tm * g.ratio, w_in);
 }
 
-GearboxFlow gearbox_from_output(const Gearbox& g, double T_out, double w_in) {
+GearboxLine gearbox_input_line(const Gearbox& g, bool motor_drives, double w_in) {
   const double sg = g.losses_on ? smooth_sign(w_in, g.regularisation_speed_rad_s) : 0.0;
   const double c = gearbox_load_coefficient(g), T0 = g.losses_on ? g.no_load_loss_torque_Nm : 0.0;
-  const double Tm = T_out / g.ratio;
-  double T_in = 0;
-  if (Tm * w_in > 0) {
-    // the motor drives: T_in - sg (T0 + c |T_in|) = Tm with T_in of the sign of w
-    T_in = (Tm + sg * T0) / (1 - c * std::abs(sg));
-  } else {
-    T_in = Tm + sg * (T0 + c * std::abs(Tm));  // the load drives: T_drive = |T_out|/i
-  }
-  return finish(g, T_in, T_out, w_in);
+  const double k = 1 - c * std::abs(sg);
+  // the motor drives: T_in - sg (T0 + c |T_in|) = T_out/i with T_in of the sign of w;
+  // the load drives: T_in = T_out/i + sg (T0 + c |T_out/i|) with T_out/i of the sign of -w
+  if (motor_drives) return {1 / (g.ratio * k), sg * T0 / k};
+  return {k / g.ratio, sg * T0};
+}
+
+GearboxFlow gearbox_from_output(const Gearbox& g, double T_out, double w_in) {
+  const GearboxLine l = gearbox_input_line(g, T_out / g.ratio * w_in > 0, w_in);
+  return finish(g, l.slope * T_out + l.offset_Nm, T_out, w_in);
 }
 
 Gearbox gearbox_helical(double ratio, int stages, double rated_output_torque_Nm) {

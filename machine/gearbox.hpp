@@ -53,6 +53,13 @@ double gearbox_loss_torque_Nm(const Gearbox& g, double T_drive_in_Nm, double ome
 GearboxFlow gearbox_from_input(const Gearbox& g, double T_in_Nm, double omega_in_rad_s);
 // ... or given the torque the load needs (T_out along ω_out; negative: the load drives).
 GearboxFlow gearbox_from_output(const Gearbox& g, double T_out_Nm, double omega_in_rad_s);
+// The same relation on one side of T_out = 0, as a line T_in = slope T_out + offset
+// (motor_drives: T_out ω_in > 0).  Both slopes are > 0: T_in rises with T_out, with a step
+// of the no-load loss where the driving side changes (a rigid coupling solves with it).
+struct GearboxLine {
+  double slope = 0, offset_Nm = 0;
+};
+GearboxLine gearbox_input_line(const Gearbox& g, bool motor_drives, double omega_in_rad_s);
 
 // CEMA presets.
 Gearbox gearbox_helical(double ratio, int stages, double rated_output_torque_Nm = 0);

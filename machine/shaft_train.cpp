@@ -51,43 +51,110 @@ struct ShaftTrain::Impl {
   }
 
   double N() const { return p.gear.ratio; }
+  bool rigid() const { return !p.coupling.compliant; }
   double rotor_J() const { return p.rotor_inertia_kg_m2 + gearbox_reflected_inertia_kg_m2(p.gear); }
   double q(int i) const { return body->getJointPos(i); }
   double qd(int i) const { return body->getJointVel(i); }
+  double slip_speed() const { return qd(kRotor) / N() - qd(kScrew); }  // gearbox output minus screw
 
-  // Torques at the start of a step, except the motor's.  Updates the limiter.
+  // Torques at the start of a step, except the motor's.
   struct Torques {
     double rotor = 0, screw = 0, Tc = 0;
-    double slip_loss_J = 0;  // dissipated by clutch slip in this evaluation
+    double slip_loss_J = 0;  // dissipated by clutch slip in this evaluation (compliant coupling)
     GearboxFlow flow;
   };
-  Torques torques(double T_load) {
+  // given the coupling torque T_c: the gearbox input that delivers it, and the bearings
+  Torques from_coupling(double Tc, double T_load) const {
     Torques t;
     const double wr = qd(kRotor), ws = qd(kScrew);
-    const double slipped0 = lim.slipped_energy_J;
-    t.Tc = machine::coupling_torque_Nm(p.coupling, p.limiter, lim, q(kRotor) / N() - q(kScrew), wr / N() - ws);
-    t.slip_loss_J = lim.slipped_energy_J - slipped0;
-    t.flow = gearbox_from_output(p.gear, t.Tc, wr);  // the input torque that delivers T_c
+    t.Tc = Tc;
+    t.flow = gearbox_from_output(p.gear, Tc, wr);
     t.rotor = -t.flow.T_in_Nm + friction_torque_Nm(p.rotor_bearing, wr);
-    t.screw = t.Tc + T_load + friction_torque_Nm(p.screw_bearing, ws);
+    t.screw = Tc + T_load + friction_torque_Nm(p.screw_bearing, ws);
+    return t;
+  }
+  // compliant coupling: T_c from the twist (updates the limiter)
+  Torques compliant(double T_load) {
+    const double slipped0 = lim.slipped_energy_J;
+    const double Tc = machine::coupling_torque_Nm(p.coupling, p.limiter, lim, q(kRotor) / N() - q(kScrew), slip_speed());
+    Torques t = from_coupling(Tc, T_load);
+    t.slip_loss_J = lim.slipped_energy_J - slipped0;
     return t;
   }
 
+  // Rigid coupling, locked: the T_c that keeps a_r = N a_s for the motor torque T_m.
+  //   rotor  J_r N a_s = T_m + f_r - T_in(T_c),   screw  J_s a_s = T_c + T_load + f_s
+  // T_in(T_c) is a rising line on each side of T_c = 0 (gearbox_input_line), so the
+  // residual falls monotonically: the root lies on one side, or in the step at T_c = 0
+  // (the no-load loss holds the train; nothing passes).
+  double rigid_coupling_torque(double T_m, double T_load) const {
+    const double wr = qd(kRotor), Jr = rotor_J(), Js = p.screw_inertia_kg_m2;
+    const double fr = friction_torque_Nm(p.rotor_bearing, wr), fs = friction_torque_Nm(p.screw_bearing, qd(kScrew));
+    const double rhs = T_m + fr - Jr * N() * (T_load + fs) / Js;  // residual = rhs - T_in(T_c) - J_r N T_c / J_s
+    for (bool motor_drives : {true, false}) {
+      const GearboxLine l = gearbox_input_line(p.gear, motor_drives, wr);
+      const double Tc = (rhs - l.offset_Nm) / (l.slope + Jr * N() / Js);
+      if ((Tc * wr > 0) == motor_drives) return Tc;
+    }
+    return 0;
+  }
+  // Locked torques for a given T_c: the gearbox input closes the rotor equation exactly
+  // (equal to T_in(T_c) on either side; inside the no-load step, whatever holds the train).
+  Torques locked(double Tc, double T_m, double T_load) const {
+    Torques t = from_coupling(Tc, T_load);
+    const double fr = friction_torque_Nm(p.rotor_bearing, qd(kRotor));
+    t.flow.T_in_Nm = T_m + fr - rotor_J() * N() * t.screw / p.screw_inertia_kg_m2;
+    t.rotor = -t.flow.T_in_Nm + fr;
+    return t;
+  }
+  // Rigid coupling: locked unless the limiter lets go (slip clutch: Coulomb slip at T_slip
+  // until the speeds meet again; shear pin: free shafts for good).  Updates the limiter.
+  Torques rigid(double T_m, double T_load) {
+    if (lim.broken) return from_coupling(0, T_load);
+    if (lim.slipping) return from_coupling(std::copysign(p.limiter.limit_Nm, Tc_last), T_load);  // slips one way until it grips
+    const double Tc = rigid_coupling_torque(T_m, T_load);
+    const double passed = limit_rigid_torque_Nm(p.limiter, lim, Tc);
+    if (lim.slipping || lim.broken) return from_coupling(passed, T_load);
+    return locked(Tc, T_m, T_load);
+  }
+
   void step(double dt, double T_motor, const Torques& t, double T_load) {
-    const double wr = qd(kRotor), ws = qd(kScrew);
+    const double wr = qd(kRotor), ws = qd(kScrew), dw0 = slip_speed();
     body->addJointTorque(kRotor, T_motor + t.rotor);
     body->addJointTorque(kScrew, t.screw);
     world.stepSimulation(dt, 0, dt);  // one explicit step of exactly dt
     Tc_last = t.Tc;
     // powers at the mid-step speed (trapezoid in time)
     const double wr_m = 0.5 * (wr + qd(kRotor)), ws_m = 0.5 * (ws + qd(kScrew));
-    const double dw = wr / N() - ws;
     e.motor_work_J += T_motor * wr_m * dt;
     e.load_work_J += T_load * ws_m * dt;
     e.bearing_loss_J -= (friction_torque_Nm(p.rotor_bearing, wr) * wr_m + friction_torque_Nm(p.screw_bearing, ws) * ws_m) * dt;
     e.gear_loss_J += (t.flow.T_in_Nm * wr_m - t.Tc * wr_m / N()) * dt;
-    e.coupling_damping_loss_J += (lim.broken ? 0.0 : p.coupling.damping_Nm_s_rad * dw * dw) * dt;
-    e.clutch_slip_loss_J += t.slip_loss_J;
+    if (!rigid()) {
+      e.coupling_damping_loss_J += (lim.broken ? 0.0 : p.coupling.damping_Nm_s_rad * dw0 * dw0) * dt;
+      e.clutch_slip_loss_J += t.slip_loss_J;
+    } else if (lim.slipping) {
+      // the clutch takes T_c (slip speed) over the step; it grips again once the slip speed
+      // has turned against T_c (the slip it drives has stopped)
+      const double dw1 = slip_speed(), loss = t.Tc * 0.5 * (dw0 + dw1) * dt;
+      lim.slip_angle_rad += 0.5 * (dw0 + dw1) * dt;
+      lim.slipped_energy_J += loss;
+      e.clutch_slip_loss_J += loss;
+      if (dw1 * t.Tc <= 0) relock();
+    }
+  }
+
+  // the clutch grips: both shafts take the common speed that keeps their momentum
+  // (a plastic impact, its small energy loss booked as slip)
+  void relock() {
+    const double Jr = rotor_J(), Js = p.screw_inertia_kg_m2, wr = qd(kRotor), ws = qd(kScrew);
+    const double w = (Js * ws + N() * Jr * wr) / (Js + N() * N() * Jr);
+    const double loss = 0.5 * (Jr * wr * wr + Js * ws * ws) - 0.5 * (Jr * N() * N() + Js) * w * w;
+    body->setJointVel(kScrew, w);
+    body->setJointVel(kRotor, N() * w);
+    lim.slipped_energy_J += loss;
+    e.clutch_slip_loss_J += loss;
+    lim.slipping = false;
   }
 };
 
@@ -95,7 +162,6 @@ ShaftTrain::ShaftTrain(const ShaftTrainParams& p) {
   auto bad = [](const std::string& s) { throw std::invalid_argument("drive train: " + s); };
   if (!(p.rotor_inertia_kg_m2 > 0)) bad("rotor inertia must be > 0 kg m^2");
   if (!(p.screw_inertia_kg_m2 > 0)) bad("screw inertia must be > 0 kg m^2");
-  if (!p.coupling.compliant) bad("a rigid coupling is modelled as a stiff one: give coupling stiffness_Nm_rad");
   try {
     validate(p.gear);
     validate(p.coupling);
@@ -112,15 +178,24 @@ ShaftTrain::ShaftTrain(ShaftTrain&&) noexcept = default;
 ShaftTrain& ShaftTrain::operator=(ShaftTrain&&) noexcept = default;
 
 void ShaftTrain::step(double dt, double motor_torque_Nm, double load_torque_Nm) {
-  const Impl::Torques t = impl_->torques(load_torque_Nm);
-  impl_->step(dt, motor_torque_Nm, t, load_torque_Nm);
+  Impl& I = *impl_;
+  const Impl::Torques t = I.rigid() ? I.rigid(motor_torque_Nm, load_torque_Nm) : I.compliant(load_torque_Nm);
+  I.step(dt, motor_torque_Nm, t, load_torque_Nm);
 }
 
 double ShaftTrain::step_at_speed(double dt, double target, double load_torque_Nm) {
   // every other torque is explicit in the state at the start of the step, so
   // the motor torque that lands the rotor on the target speed is direct
   Impl& I = *impl_;
-  const Impl::Torques t = I.torques(load_torque_Nm);
+  Impl::Torques t;
+  if (I.rigid() && !I.lim.broken && !I.lim.slipping) {
+    // locked: the screw lands on target / N; T_c from its equation, the motor torque from the rotor's
+    const double Tc = I.p.screw_inertia_kg_m2 * (target / I.N() - I.qd(Impl::kScrew)) / dt - load_torque_Nm -
+                      friction_torque_Nm(I.p.screw_bearing, I.qd(Impl::kScrew));
+    t = I.from_coupling(limit_rigid_torque_Nm(I.p.limiter, I.lim, Tc), load_torque_Nm);
+  } else {
+    t = I.rigid() ? I.rigid(0, load_torque_Nm) : I.compliant(load_torque_Nm);
+  }
   const double Tm = I.rotor_J() * (target - I.qd(Impl::kRotor)) / dt - t.rotor;
   I.step(dt, Tm, t, load_torque_Nm);
   return Tm;
@@ -172,7 +247,8 @@ double ShaftTrain::max_step_s() const {
   // the regularised friction, T_c / eps + b, acting as a damper on each shaft (h slope / J <= 0.5)
   const ShaftTrainParams& p = impl_->p;
   const double N = impl_->N();
-  double h = 0.1 / coupling_natural_frequency_rad_s(p.coupling, N * N * impl_->rotor_J(), p.screw_inertia_kg_m2);
+  double h = impl_->rigid() ? std::numeric_limits<double>::infinity()  // no torsional mode
+                            : 0.1 / coupling_natural_frequency_rad_s(p.coupling, N * N * impl_->rotor_J(), p.screw_inertia_kg_m2);
   auto slope = [](const RotaryFriction& f) {
     double s = f.viscous_on ? f.viscous_Nm_s_rad : 0.0;
     if (f.coulomb_on && f.regularisation_speed_rad_s > 0) s += f.coulomb_torque_Nm / f.regularisation_speed_rad_s;
@@ -189,7 +265,7 @@ ShaftTrainEnergy ShaftTrain::energy() const {
   const double wr = rotor_speed_rad_s(), ws = screw_speed_rad_s();
   e.kinetic_J = 0.5 * impl_->rotor_J() * wr * wr + 0.5 * p.screw_inertia_kg_m2 * ws * ws;
   const double twist = rotor_angle_rad() / impl_->N() - screw_angle_rad();
-  e.coupling_elastic_J = coupling_energy_J(p.coupling, impl_->lim, twist);
+  e.coupling_elastic_J = impl_->rigid() ? 0.0 : coupling_energy_J(p.coupling, impl_->lim, twist);
   return e;
 }
 

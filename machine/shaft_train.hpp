@@ -14,12 +14,19 @@
 // load-dependent losses (machine/gearbox.hpp); friction is bearing and seal
 // friction (machine/friction.hpp); T_c passes a torque limiter (slip clutch
 // or shear pin, machine/shaft_coupling.hpp).
+// Rigid coupling (coupling.compliant = false): no torsional mode.  The joint is
+// the constraint omega_r = N omega_s; each step T_c is solved exactly from both
+// shafts' equations with the load-dependent gearbox loss (piecewise linear in
+// T_c), which is the rotor's inertia reflected onto the screw, J_s + N^2 J_r,
+// with every torque, loss and speed still shaft by shaft.  A slip clutch lets
+// the shafts part at T_slip (Coulomb slip) until their speeds meet again (then
+// a momentum-conserving grip); a shear pin frees them for good.
 // Bullet advances with explicit fixed steps (stepSimulation(dt, 0, dt): no
 // hidden sub-steps), the joint-speed clamp lifted and link damping off.
 // Bullet's multibody integrator is semi-implicit Euler, stable for the
 // coupling while omega_c dt < 2, omega_c = sqrt(k (1/J_s + 1/(N^2 J_r)));
-// ShaftTrain::max_step_s() reports 0.1 / omega_c, or less where the
-// regularised Coulomb friction (slope T_c / eps) would make the step unstable.
+// ShaftTrain::max_step_s() reports 0.1 / omega_c (rigid: no such bound), or less
+// where the regularised Coulomb friction (slope T_c / eps) would make the step unstable.
 #pragma once
 
 #include <memory>
@@ -35,7 +42,7 @@ struct ShaftTrainParams {
   double rotor_inertia_kg_m2 = 0.0131;   // motor rotor (the gearbox's reflected inertia is added)
   double screw_inertia_kg_m2 = 1.0;      // screw about its axis
   Gearbox gear;                          // ratio = motor speed / screw speed; losses (machine/gearbox.hpp)
-  TorsionalCoupling coupling{true, 1e4, 1.0};  // gearbox output to screw (machine/shaft_coupling.hpp)
+  TorsionalCoupling coupling{true, 1e4, 1.0};  // gearbox output to screw (machine/shaft_coupling.hpp); compliant = false: rigid
   TorqueLimiter limiter;                 // slip clutch or shear pin in the coupling
   RotaryFriction rotor_bearing = no_friction(), screw_bearing = no_friction();  // machine/friction.hpp
 

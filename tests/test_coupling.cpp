@@ -1,7 +1,10 @@
 // Two-way coupling of the DEM and the Bullet drive train (coupling/shaft_coupling.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include "coupling/shaft_coupling.hpp"
 #include "dem/simulation.hpp"
@@ -136,6 +139,142 @@ TEST(ShaftTrain, TorqueLimiters) {
       EXPECT_EQ(t.coupling_torque_Nm(), 0.0);
     }
   }
+}
+
+// Rigid coupling (no torsional mode) against ever stiffer compliant ones, same
+// train: gearbox with load-dependent and no-load losses, Coulomb + viscous
+// bearings, a motor with a falling torque-speed line and a soft start, a
+// speed-dependent load.  A stiff coupling differs from the rigid joint by its
+// twist dynamics: once the start transient has decayed (the torque ramps over
+// 0.2 s, 100 periods of the stiffest mode), the twist follows the load
+// quasi-statically and the difference in speed and torque falls as 1/k
+// (it must fall by at least 5x per decade of k, and be below 1e-4 at k = 1e6).
+// Each run's energy balance closes to round-off (1e-9 of the motor work).
+namespace {
+machine::ShaftTrainParams rigid_test_train() {
+  machine::ShaftTrainParams p;
+  p.rotor_inertia_kg_m2 = 0.0131;
+  p.screw_inertia_kg_m2 = 2.0;
+  p.gear = machine::gearbox_helical(20, 2, 400.0);
+  p.gear.no_load_loss_torque_Nm = 0.1;
+  p.rotor_bearing = {"rotor", true, 0.05, 0, 0, true, 0.01, 1e-3};
+  p.screw_bearing = {"screw", true, 1.0, 0, 0, true, 0.5, 1e-3};
+  return p;
+}
+struct History {
+  std::vector<double> ws, Tc;
+  double imbalance = 0, motor_work = 0;
+};
+History run_train(machine::ShaftTrain& t, double h, double end_s) {
+  History r;
+  const int n = static_cast<int>(end_s / h);
+  for (int k = 0; k < n; ++k) {
+    const double time = k * h, ramp = std::min(1.0, time / 0.2);
+    const double Tm = ramp * 40.0 * (1 - t.rotor_speed_rad_s() / 150.0);  // 40 N m stall, 150 rad/s no load
+    t.step(h, Tm, -(10.0 + 2.0 * t.screw_speed_rad_s()));
+    r.ws.push_back(t.screw_speed_rad_s());
+    r.Tc.push_back(t.coupling_torque_Nm());
+  }
+  const auto e = t.energy();
+  r.motor_work = e.motor_work_J;
+  r.imbalance = e.motor_work_J + e.load_work_J - (e.kinetic_J + e.coupling_elastic_J + e.gear_loss_J + e.bearing_loss_J +
+                                                  e.coupling_damping_loss_J + e.clutch_slip_loss_J);
+  return r;
+}
+}  // namespace
+
+TEST(ShaftTrain, RigidCouplingIsTheStiffLimit) {
+  machine::ShaftTrainParams p = rigid_test_train();
+  const double N = 20, Jred = p.screw_inertia_kg_m2 * N * N * p.rotor_inertia_kg_m2 / (p.screw_inertia_kg_m2 + N * N * p.rotor_inertia_kg_m2);
+  const std::vector<double> ks = {1e4, 1e5, 1e6};
+  // one step for all runs: the stiffest mode's bound
+  double h = 0;
+  {
+    machine::ShaftTrainParams q = p;
+    q.coupling = {true, ks.back(), 0};
+    h = machine::ShaftTrain(q).max_step_s();
+  }
+  p.coupling = {false, 0, 0};
+  machine::ShaftTrain rigid(p);
+  EXPECT_GE(machine::ShaftTrain(p).max_step_s(), h) << "only the bearings' friction bounds the step";
+  {
+    machine::ShaftTrainParams q = p;
+    q.rotor_bearing = q.screw_bearing = machine::ShaftTrainParams::no_friction();
+    EXPECT_TRUE(std::isinf(machine::ShaftTrain(q).max_step_s())) << "a rigid coupling sets no torsional bound";
+  }
+  const History R = run_train(rigid, h, 2.0);
+  EXPECT_NEAR(R.imbalance, 0, 1e-9 * R.motor_work);
+  EXPECT_NEAR(rigid.rotor_speed_rad_s(), N * rigid.screw_speed_rad_s(), 1e-12 * rigid.rotor_speed_rad_s()) << "locked";
+  EXPECT_GT(rigid.energy().gear_loss_J, 0);
+  EXPECT_GT(rigid.energy().bearing_loss_J, 0);
+  EXPECT_GT(rigid.screw_speed_rad_s(), 3.0);
+  std::vector<double> err;
+  for (double k : ks) {
+    machine::ShaftTrainParams q = p;
+    q.coupling = {true, k, 2 * 0.5 * std::sqrt(k * Jred)};  // damping ratio 0.5
+    machine::ShaftTrain t(q);
+    const History C = run_train(t, h, 2.0);
+    EXPECT_NEAR(C.imbalance, 0, 1e-6 * C.motor_work) << "k " << k;
+    // after the start (t > 0.5 s): largest difference relative to the rigid values' range
+    double dw = 0, dT = 0, wmax = 0, Tmax = 0;
+    for (std::size_t i = static_cast<std::size_t>(0.5 / h); i < R.ws.size(); ++i) {
+      dw = std::max(dw, std::fabs(C.ws[i] - R.ws[i]));
+      dT = std::max(dT, std::fabs(C.Tc[i] - R.Tc[i]));
+      wmax = std::max(wmax, std::fabs(R.ws[i]));
+      Tmax = std::max(Tmax, std::fabs(R.Tc[i]));
+    }
+    err.push_back(std::max(dw / wmax, dT / Tmax));
+    std::printf("k %.0e N m/rad: max relative difference to rigid %.3e (speed %.3e, torque %.3e)\n", k, err.back(), dw / wmax, dT / Tmax);
+  }
+  for (std::size_t i = 1; i < err.size(); ++i) EXPECT_LT(err[i], err[i - 1] / 5) << "converges to the rigid joint";
+  EXPECT_LT(err.back(), 1e-4);
+}
+
+// Rigid coupling with a torque limiter: a blocked screw.  The slip clutch passes
+// at most its limit and slips; the shear pin breaks once; the energy balance
+// closes with the slip loss.  The ideal speed source drives a rigid train onto
+// its target exactly.
+TEST(ShaftTrain, RigidCouplingLimitersAndSpeedSource) {
+  machine::ShaftTrainParams p = rigid_test_train();
+  p.coupling = {false, 0, 0};
+  p.screw_bearing = {"screw", true, 500.0, 0, 0, false, 0, 1e-2};  // blocked: 500 N m of friction
+  const double h = 1e-4;
+  for (auto kind : {machine::TorqueLimiterKind::slip_clutch, machine::TorqueLimiterKind::shear_pin}) {
+    p.limiter = {kind, 150.0};
+    machine::ShaftTrain t(p);
+    double peak = 0;
+    for (int k = 0; k < 20000; ++k) {
+      t.step(h, 20.0, 0.0);  // 20 N m x 20 x 0.94 = 376 N m would reach the screw
+      peak = std::max(peak, std::fabs(t.coupling_torque_Nm()));
+    }
+    const auto e = t.energy();
+    EXPECT_LE(peak, 150.0 * (1 + 1e-12));
+    EXPECT_LT(std::fabs(t.screw_speed_rad_s()), 0.02) << "the screw stays blocked";
+    EXPECT_NEAR(e.motor_work_J + e.load_work_J, e.kinetic_J + e.gear_loss_J + e.bearing_loss_J + e.clutch_slip_loss_J,
+                1e-9 * e.motor_work_J);
+    if (kind == machine::TorqueLimiterKind::slip_clutch) {
+      EXPECT_GT(t.limiter_slip_rad(), 1.0);
+      EXPECT_NEAR(e.clutch_slip_loss_J, 150.0 * t.limiter_slip_rad(), 1e-9 * e.clutch_slip_loss_J) << "T_slip x slip angle";
+    } else {
+      EXPECT_TRUE(t.limiter_broken());
+      EXPECT_EQ(t.coupling_torque_Nm(), 0.0);
+    }
+  }
+  // the clutch grips again once the overload is gone: a short overload torque then a free run
+  p.screw_bearing = {"screw", true, 1.0, 0, 0, true, 0.5, 1e-3};
+  p.limiter = {machine::TorqueLimiterKind::slip_clutch, 150.0};
+  machine::ShaftTrain c(p);
+  for (int k = 0; k < 20000; ++k) c.step(h, k < 2000 ? 40.0 : 5.0, k < 2000 ? -400.0 : -5.0);
+  EXPECT_GT(c.limiter_slip_rad(), 0.0);
+  EXPECT_NEAR(c.rotor_speed_rad_s(), 20 * c.screw_speed_rad_s(), 1e-9 * std::fabs(c.rotor_speed_rad_s())) << "gripped again";
+  // ideal speed source: the screw lands on target / N every step
+  p.limiter = {};
+  machine::ShaftTrain s(p);
+  for (int k = 0; k < 5000; ++k) s.step_at_speed(h, 100.0 * std::min(1.0, k / 2000.0), -20.0);
+  EXPECT_NEAR(s.screw_speed_rad_s(), 5.0, 1e-12);
+  EXPECT_NEAR(s.rotor_speed_rad_s(), 100.0, 1e-12);
+  const auto e = s.energy();
+  EXPECT_NEAR(e.motor_work_J + e.load_work_J, e.kinetic_J + e.gear_loss_J + e.bearing_loss_J, 1e-9 * e.motor_work_J);
 }
 
 TEST(ShaftTrain, BadParametersAreRefused) {
