@@ -18,8 +18,10 @@
 
 #include "dem/contact/registry.hpp"
 #include "dem/trimesh.hpp"
+#include "geometry/inspect.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/screw.hpp"
+#include "machine/mass_properties.hpp"
 
 namespace augur::app {
 namespace {
@@ -615,8 +617,9 @@ void read_induction(Obj& d, MachineSpec& ms) {
     p.poles = static_cast<int>(n.integer("poles", 0, 2, 64));
     if (p.poles == 0) n.fail("poles", "the number of poles (2, 4, 6, ...), required");
     p.n_rated_rpm = n.num("rated_speed_rpm", "the rated speed > 0 (rev/min)", positive);
-    p.breakdown_torque_ratio = n.num("breakdown_torque_ratio", "T_b/T_N > 1", [](double x) { return x > 1; });
-    p.locked_rotor_torque_ratio = n.num("locked_rotor_torque_ratio", "T_LR/T_N > 0", positive);
+    p.breakdown_torque_ratio = n.num("breakdown_torque_ratio", "T_b/T_N > 1: the breakdown torque above the rated torque (typically 2-3.5)",
+                                     [](double x) { return x > 1; });
+    p.locked_rotor_torque_ratio = n.num("locked_rotor_torque_ratio", "T_LR/T_N > 0: a motor that starts (typically 1.5-3)", positive);
     p.I_rated_A = n.num("rated_current_A", 0.0, "a current > 0 (A)", positive);
     p.efficiency = n.num("efficiency", 0.0, "an efficiency in (0, 1)", [](double x) { return x > 0 && x < 1; });
     p.power_factor = n.num("power_factor", 0.0, "a power factor in (0, 1)", [](double x) { return x > 0 && x < 1; });
@@ -624,8 +627,17 @@ void read_induction(Obj& d, MachineSpec& ms) {
     p.J_rotor_kg_m2 = n.num("rotor_inertia_kg_m2", "the motor rotor inertia > 0 (kg m^2)", positive);
     try {
       drive.motor = machine::fit_induction_nameplate(p).circuit;
-    } catch (const std::exception& e) {
-      n.fail("power_W", std::string("a consistent nameplate: ") + e.what());
+    } catch (const machine::DriveError& e) {
+      // name the scenario key of the figure at fault (the fit itself: the nameplate as a whole)
+      static const std::map<std::string, std::string> key = {
+          {"P_rated_W", "power_W"}, {"V_line_V", "voltage_V"}, {"f_Hz", "frequency_Hz"}, {"poles", "poles"},
+          {"n_rated_rpm", "rated_speed_rpm"}, {"breakdown_torque_ratio", "breakdown_torque_ratio"},
+          {"locked_rotor_torque_ratio", "locked_rotor_torque_ratio"}, {"I_rated_A", "rated_current_A"},
+          {"efficiency", "efficiency"}, {"power_factor", "power_factor"},
+          {"locked_rotor_current_ratio", "locked_rotor_current_ratio"}, {"J_rotor_kg_m2", "rotor_inertia_kg_m2"}};
+      const auto k = key.find(e.field());
+      if (k == key.end()) d.fail("nameplate", std::string("a nameplate an equivalent circuit can reproduce: ") + e.what());
+      n.fail(k->second, std::string("a consistent nameplate: ") + e.what());
     }
     n.finish();
   } else {
@@ -695,8 +707,128 @@ void read_protection(Obj& d, machine::Protection& p) {
   o.finish();
 }
 
+// The shaft's inertia about its axis from the driven wall's closed mesh and a
+// density (machine/mass_properties.hpp): exact for the polyhedron.
+void shaft_inertia_from_mesh(Obj& sh, const dem::Wall& w, const dem::MaterialTable& mats, MachineSpec& ms) {
+  if (w.kind != dem::Wall::Kind::mesh)
+    sh.fail("inertia_kg_m2", "the shaft's moment of inertia about its axis > 0 (kg m^2): wall '" + w.name +
+                                 "' has no mesh to compute it from (a density does so only for a mesh, screw or housing wall)");
+  const std::string key = sh.has("density_kg_m3") ? "density_kg_m3" : "inertia_kg_m2";
+  const double rho = sh.num("density_kg_m3", mats.material(w.material).density_kg_m3,
+                            "the density of the shaft's solid > 0 (kg/m^3; default: the wall material's)", positive);
+  const machine::MeshMassProperties mp = machine::mesh_mass_properties(w.mesh->vertices(), w.mesh->triangles());
+  if (!mp.closed())
+    sh.fail(key, "a closed mesh to compute the inertia from, but wall '" + w.name + "' has " + std::to_string(mp.unpaired_edges) +
+                     " edges without their opposite (open or inconsistently wound): it encloses no volume; give "
+                     "inertia_kg_m2, or close the mesh in a mesh tool");
+  if (!(mp.volume_m3 > 0))
+    sh.fail(key, "a mesh with outward normals, but wall '" + w.name + "' encloses a negative volume; flip its normals, or give inertia_kg_m2");
+  ms.shaft_density_kg_m3 = rho;
+  ms.shaft_mass_kg = rho * mp.volume_m3;
+  ms.train.screw_inertia_kg_m2 = machine::moment_about_axis_kg_m2(mp, rho, ms.coupling.axis_point_m, ms.coupling.axis);
+}
+
+std::string sci3(double x) {
+  std::ostringstream s;
+  s.precision(3);
+  s << x;
+  return s.str();
+}
+
+// The machine's axis must be the driven wall's own: a cylinder's axis, or the
+// rotation axis found from a mesh's geometry (geometry/inspect.hpp; a mesh with
+// none found is not checked).  Limits: 1 degree between the directions (the
+// finder's error on a triangulated CAD auger is ~0.3 degrees), and half the
+// smallest particle radius between the lines at the wall's two ends (an offset
+// e makes the wall's surface wobble by +-e each turn, so the clearance to the
+// housing that the particles see pulses by 2e).
+void check_shaft_axis(Obj& sh, const dem::Wall& w, const coupling::ShaftCouplingParams& c, double rmin) {
+  Vec3 p, d;
+  std::vector<Vec3> ends;  // points on the wall's axis at its ends
+  std::string what;
+  if (w.kind == dem::Wall::Kind::cylinder) {
+    p = w.axis_point;
+    d = w.axis;
+    ends = {p};
+    if (std::isfinite(w.extent_lo) && std::fabs(w.extent_lo) < 1e299) ends = {p + w.extent_lo * d, p + w.extent_hi * d};
+    what = "the cylinder's axis";
+  } else if (w.kind == dem::Wall::Kind::mesh) {
+    geometry::InspectOptions opt;
+    const geometry::MeshReport rep = geometry::inspect(*w.mesh, opt);
+    if (!rep.axis.found) return;
+    p = rep.axis.axis.point_m;
+    d = rep.axis.axis.direction;
+    double lo = 1e300, hi = -1e300;
+    for (const Vec3& x : w.mesh->vertices()) {
+      lo = std::min(lo, dot(x - p, d));
+      hi = std::max(hi, dot(x - p, d));
+    }
+    ends = {p + lo * d, p + hi * d};
+    what = "the rotation axis found in its mesh";
+  } else {
+    return;
+  }
+  auto shown = [](const Vec3& v) {
+    auto x = [](double a) { return sci3(std::fabs(a) < 1e-12 ? 0.0 : a); };
+    return "[" + x(v.x) + ", " + x(v.y) + ", " + x(v.z) + "]";
+  };
+  const std::string found = what + " (through " + shown(p) + " m along " + shown(d) +
+                            "); set axis_point_m and axis to that axis (augur mesh inspect shows a mesh's axis)";
+  const double angle_deg = std::acos(std::min(1.0, std::fabs(dot(normalized(c.axis), d)))) * 180 / std::numbers::pi;
+  if (angle_deg > 1.0)
+    sh.fail("axis", "the axis of wall '" + w.name + "' within 1 degree, but " + shown(c.axis) + " is " + sci3(angle_deg) +
+                        " degrees off " + found);
+  double off = 0;
+  for (const Vec3& e : ends) off = std::max(off, norm(cross(e - c.axis_point_m, normalized(c.axis))));
+  if (off > 0.5 * rmin)
+    sh.fail("axis_point_m", "the axis of wall '" + w.name + "' within half the smallest particle radius (" + sci3(0.5 * rmin) +
+                                " m), but the axis through " + shown(c.axis_point_m) + " passes " + sci3(off) +
+                                " m (at the wall's end) from " + found);
+}
+
+// A turning mesh must be a fine enough polygon for the particles: a facet of its
+// outer envelope (the flight tips, within 10 % of the largest radius about the
+// axis) cuts inside the swept circle by its sagitta s = (r_a + r_b)/2 - r_mid (an
+// edge of length l at radius R: s = l^2 / (8R)), so the clearance to the housing
+// that the particles see pulses by s as the wall turns.  Edges whose two
+// triangles face radially (within 30 degrees) are measured; s must stay below a
+// fifth of the smallest particle radius.
+void check_faceting(Obj& sh, const dem::Wall& w, const coupling::ShaftCouplingParams& c, double rmin) {
+  if (w.kind != dem::Wall::Kind::mesh) return;
+  const dem::TriMesh& m = *w.mesh;
+  const Vec3 d = normalized(c.axis), p = c.axis_point_m;
+  auto radial = [&](const Vec3& x) { return x - p - dot(x - p, d) * d; };
+  auto unit_normal = [&](int t) { return normalized(cross(m.vertex(t, 1) - m.vertex(t, 0), m.vertex(t, 2) - m.vertex(t, 0))); };
+  double r_out = 0;
+  for (const Vec3& x : m.vertices()) r_out = std::max(r_out, norm(radial(x)));
+  double worst = 0, worst_len = 0, worst_r = 0;
+  for (int t = 0; t < static_cast<int>(m.num_triangles()); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const auto [b, e] = m.edge_triangles(m.edge_id(t, k));
+      if (e - b != 2 || b[0] != t) continue;  // each interior edge once
+      const Vec3 xa = m.vertex(t, k), xb = m.vertex(t, (k + 1) % 3);
+      const Vec3 rm = radial(0.5 * (xa + xb));
+      if (std::min(norm(radial(xa)), norm(radial(xb))) < 0.9 * r_out || !(norm(rm) > 0)) continue;
+      const Vec3 u = normalized(rm);
+      if (std::fabs(dot(unit_normal(b[0]), u)) < 0.866 || std::fabs(dot(unit_normal(b[1]), u)) < 0.866) continue;
+      const double s = std::fabs(0.5 * (norm(radial(xa)) + norm(radial(xb))) - norm(rm));
+      if (s > worst) {
+        worst = s;
+        worst_len = norm(xb - xa);
+        worst_r = norm(rm);
+      }
+    }
+  if (worst > 0.2 * rmin)
+    sh.fail("wall", "a mesh fine enough for the particles, but wall '" + w.name + "''s facets cut " + sci3(worst) +
+                        " m inside its surface of revolution (an edge of " + sci3(worst_len) + " m at radius " + sci3(worst_r) +
+                        " m), above a fifth of the smallest particle radius (" + sci3(0.2 * rmin) +
+                        " m); refine it to edges <= sqrt(1.6 R r) = " + sci3(std::sqrt(1.6 * worst_r * rmin)) +
+                        " m there (target_edge_m, or a finer export / deflection_m)");
+}
+
 // machine: the driven shaft, its drive train and drive (docs/scenario_format.md).
-void read_machine(Obj& root, Scenario& sc) {
+// rmin: the smallest particle radius (axis and mesh checks).
+void read_machine(Obj& root, Scenario& sc, double rmin) {
   if (!root.has("machine")) return;
   Obj mo = root.child("machine", true);
   MachineSpec ms;
@@ -713,15 +845,24 @@ void read_machine(Obj& root, Scenario& sc) {
     ms.coupling.wall = w;
     ms.coupling.axis_point_m = sh.vec3("axis_point_m", {}, true);
     ms.coupling.axis = sh.direction("axis", {}, true);
+    check_shaft_axis(sh, m.walls[w], ms.coupling, rmin);
+    check_faceting(sh, m.walls[w], ms.coupling, rmin);
     m.walls[w].moment_point = ms.coupling.axis_point_m;  // its torque is reported about the axis
-    ms.train.screw_inertia_kg_m2 = sh.num("inertia_kg_m2", "the shaft's moment of inertia about its axis > 0 (kg m^2)", positive);
+    // the shaft's inertia: given, or from the wall's mesh and a density
+    if (sh.has("inertia_kg_m2")) {
+      if (sh.has("density_kg_m3"))
+        sh.fail("density_kg_m3", "no density with inertia_kg_m2 given: one of the two (a density computes the inertia from the wall's mesh)");
+      ms.train.screw_inertia_kg_m2 = sh.num("inertia_kg_m2", "the shaft's moment of inertia about its axis > 0 (kg m^2)", positive);
+    } else {
+      shaft_inertia_from_mesh(sh, m.walls[w], m.materials, ms);
+    }
     ms.train.screw_bearing = read_bearing(sh, "bearing");
     sh.finish();
   }
   {
     Obj g = mo.child("gearbox", false);
     machine::Gearbox& gb = ms.train.gear;
-    gb.ratio = g.num("ratio", 1.0, "a gear ratio > 0 (motor speed / shaft speed)", positive);
+    gb.ratio = g.num("ratio", 1.0, "a gear ratio > 0 (motor speed / shaft speed; the sense of rotation is the sign of shaft.axis)", positive);
     gb.efficiency_rated = g.num("efficiency", 1.0, "an efficiency in (0, 1] at the rated torque", [](double e) { return e > 0 && e <= 1; });
     gb.no_load_loss_torque_Nm = g.num("no_load_loss_Nm", 0.0, "a loss torque >= 0 at the input (N m)", non_negative);
     gb.rated_output_torque_Nm = g.num("rated_output_torque_Nm", 0.0, "a torque > 0 (N m)", positive);
@@ -730,16 +871,26 @@ void read_machine(Obj& root, Scenario& sc) {
     gb.losses_on = g.boolean("losses", gb.efficiency_rated < 1 || gb.no_load_loss_torque_Nm > 0);
     try {
       machine::validate(gb);
-    } catch (const std::exception& e) {
-      g.fail("efficiency", std::string("consistent gearbox data: ") + e.what());
+    } catch (const machine::DriveError& e) {
+      const std::string k = e.field() == "no_load_loss_torque_Nm" ? "no_load_loss_Nm"
+                            : e.field() == "rated_output_torque_Nm" ? "rated_output_torque_Nm"
+                                                                    : "efficiency";
+      g.fail(k, std::string("consistent gearbox data: ") + e.what());
     }
     g.finish();
   }
+  Obj c = mo.child("coupling", true);
   {
-    Obj c = mo.child("coupling", true);
-    ms.train.coupling.compliant = true;
-    ms.train.coupling.stiffness_Nm_rad = c.num("stiffness_Nm_rad", "a torsional stiffness > 0 (N m/rad)", positive);
-    ms.train.coupling.damping_Nm_s_rad = c.num("damping_Nm_s_rad", 0.0, "a torsional damping >= 0 (N m s/rad)", non_negative);
+    const std::string type = c.choice("type", "torsional", {"torsional", "rigid"});
+    if (type == "rigid") {
+      ms.train.coupling = {false, 0, 0};  // no torsional mode: rotor and screw turn as one through the gearbox
+      for (const char* k : {"stiffness_Nm_rad", "damping_Nm_s_rad"})
+        if (c.has(k)) c.fail(k, "no torsional parameters with type: rigid (remove it, or use type: torsional)");
+    } else {
+      ms.train.coupling.compliant = true;
+      ms.train.coupling.stiffness_Nm_rad = c.num("stiffness_Nm_rad", "a torsional stiffness > 0 (N m/rad), or type: rigid", positive);
+      ms.train.coupling.damping_Nm_s_rad = c.num("damping_Nm_s_rad", 0.0, "a torsional damping >= 0 (N m s/rad)", non_negative);
+    }
     ms.coupling.interval_steps = static_cast<int>(c.integer("interval_steps", 10, 1, 100000));
     if (c.has("limiter")) {
       Obj l = c.child("limiter", true);
@@ -748,7 +899,6 @@ void read_machine(Obj& root, Scenario& sc) {
       ms.train.limiter.limit_Nm = l.num("limit_Nm", "the slip or shear torque > 0 (N m)", positive);
       l.finish();
     }
-    c.finish();
   }
   {
     Obj d = mo.child("drive", true);
@@ -786,6 +936,29 @@ void read_machine(Obj& root, Scenario& sc) {
     }
     d.finish();
   }
+  // The staggered exchange holds the screw speed for K dt while the DEM steps
+  // (coupling/shaft_coupling.hpp): a torsional mode omega_c = sqrt(k (1/J_s + 1/(N^2 J_r)))
+  // sees it through a zero-order hold, with a phase lag omega_c K dt / 2 that feeds
+  // energy into the mode.  omega_c K dt <= 0.2 keeps the lag below 0.1 rad (6 degrees)
+  // and the held amplitude within 0.2 % (sinc(0.1)).  Bullet's own step is bounded apart
+  // (ShaftTrain::max_step_s sub-steps it); sub-steps cannot shorten the exchange.
+  if (ms.train.coupling.compliant) {
+    constexpr double kMaxOmegaDt = 0.2;
+    const double N = ms.train.gear.ratio, Jr = ms.train.rotor_inertia_kg_m2 + machine::gearbox_reflected_inertia_kg_m2(ms.train.gear);
+    const double wc = machine::coupling_natural_frequency_rad_s(ms.train.coupling, N * N * Jr, ms.train.screw_inertia_kg_m2);
+    const double span = ms.coupling.interval_steps * m.dt_s;
+    ms.coupling_omega_dt = wc * span;
+    if (ms.coupling_omega_dt > kMaxOmegaDt) {
+      const int k_ok = static_cast<int>(std::floor(kMaxOmegaDt / (wc * m.dt_s)));
+      const double stiff_ok = ms.train.coupling.stiffness_Nm_rad * std::pow(kMaxOmegaDt / ms.coupling_omega_dt, 2);
+      c.fail(c.has("interval_steps") ? "interval_steps" : "stiffness_Nm_rad",
+             "an exchange interval short against the torsional mode: omega_c K dt = " + sci3(ms.coupling_omega_dt) + " > " +
+                 sci3(kMaxOmegaDt) + " (omega_c = sqrt(k (1/J_s + 1/(N^2 J_r))) = " + sci3(wc) + " rad/s, K dt = " + sci3(span) +
+                 " s); " + (k_ok >= 1 ? "lower interval_steps to " + std::to_string(k_ok) + ", " : std::string()) +
+                 "lower stiffness_Nm_rad to " + sci3(stiff_ok) + ", or use type: rigid");
+    }
+  }
+  c.finish();
   mo.finish();
   sc.machine = ms;
 }
@@ -1009,7 +1182,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     t.finish();
   }
 
-  read_machine(root, sc);
+  read_machine(root, sc, rmin);
 
   // output
   {

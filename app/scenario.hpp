@@ -43,6 +43,9 @@ struct MachineSpec {
   double ramp_s = 0;               // linear ramp from 0 (s)
   double start_s = 0;              // the drive starts (s)
   machine::DriveParams motor;      // induction and dc (machine/drive.hpp)
+  double shaft_mass_kg = 0;        // computed from the wall's mesh and a density (0: inertia given)
+  double shaft_density_kg_m3 = 0;  // the density used for it
+  double coupling_omega_dt = 0;    // torsional mode x exchange interval, omega_c K dt (0: rigid)
 };
 
 struct Scenario {

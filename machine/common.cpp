@@ -9,7 +9,7 @@ void bad_drive_data(const std::string& part, const std::string& field, double va
   std::ostringstream os;
   os.precision(6);
   os << part << ": " << field << " = " << value << ": " << expected;
-  throw DriveError(os.str());
+  throw DriveError(os.str(), field);
 }
 
 void require_positive(const std::string& part, const std::string& field, double value, bool allow_zero) {

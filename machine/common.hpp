@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace augur::machine {
 
@@ -13,7 +14,11 @@ namespace augur::machine {
 // expected; the application maps it to exit code 2.
 class DriveError : public std::invalid_argument {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit DriveError(const std::string& what, std::string field = "") : std::invalid_argument(what), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }  // the parameter at fault ("" when no single one is)
+
+ private:
+  std::string field_;
 };
 
 inline constexpr double kPi = std::numbers::pi;

@@ -657,3 +657,135 @@ TEST(Drive, SpeedSourceAndDcMotor) {
   EXPECT_NE(message_of([] { validate(DriveParams{DcMotor{24, 0, 0.05}, {}}); }).find("DC motor: R_armature_ohm = 0"),
             std::string::npos);
 }
+
+// ---------------------------------------------------------------------------
+// Mass properties of closed meshes (machine/mass_properties.hpp): exact for a
+// polyhedron, so a box and a polygonal tube match their closed forms to
+// round-off; the smooth tube's I = 1/2 m (R^2 + r^2) is met within the polygon's
+// deficit 1 - (2 + cos a)/3 ~ a^2/6 (a = 2 pi / n); the parametric screw matches
+// a solid shaft plus axially extruded helicoid flights within its polygon and
+// flight-end discretisation.
+#include <array>
+#include <vector>
+
+#include "geometry/screw.hpp"
+#include "machine/mass_properties.hpp"
+
+namespace {
+
+using augur::Vec3;
+using Tris = std::vector<std::array<int, 3>>;
+
+// outward-wound box [0,a] x [0,b] x [0,c] shifted by o
+void box_mesh(double a, double b, double c, const Vec3& o, std::vector<Vec3>& V, Tris& T) {
+  V.clear();
+  T.clear();
+  for (int k = 0; k < 8; ++k) V.push_back(o + Vec3{(k & 1) * a, ((k >> 1) & 1) * b, ((k >> 2) & 1) * c});
+  // quads (outward, counter-clockwise seen from outside)
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    T.push_back({f[0], f[1], f[2]});
+    T.push_back({f[0], f[2], f[3]});
+  }
+}
+
+// regular n-gon tube (outer radius R, inner r, circumradii) along z from 0 to h
+void tube_mesh(int n, double R, double r, double h, std::vector<Vec3>& V, Tris& T) {
+  V.clear();
+  T.clear();
+  auto id = [n](int ring, int k) { return ring * n + (k % n); };  // rings: outer lo, outer hi, inner lo, inner hi
+  for (int ring = 0; ring < 4; ++ring)
+    for (int k = 0; k < n; ++k) {
+      const double phi = 2 * M_PI * k / n, rad = ring < 2 ? R : r, z = ring % 2 ? h : 0;
+      V.push_back({rad * std::cos(phi), rad * std::sin(phi), z});
+    }
+  for (int k = 0; k < n; ++k) {
+    const int ol = id(0, k), ol1 = id(0, k + 1), oh = id(1, k), oh1 = id(1, k + 1);
+    const int il = id(2, k), il1 = id(2, k + 1), ih = id(3, k), ih1 = id(3, k + 1);
+    T.push_back({ol, ol1, oh1});  // outer wall, facing out
+    T.push_back({ol, oh1, oh});
+    T.push_back({il, ih1, il1});  // inner wall, facing the bore
+    T.push_back({il, ih, ih1});
+    T.push_back({oh, oh1, ih1});  // top annulus, +z
+    T.push_back({oh, ih1, ih});
+    T.push_back({ol, il1, ol1});  // bottom annulus, -z
+    T.push_back({ol, il, il1});
+  }
+}
+
+}  // namespace
+
+TEST(MassProperties, BoxIsExact) {
+  std::vector<Vec3> V;
+  Tris T;
+  const double a = 0.3, b = 0.2, c = 0.5, rho = 7850;
+  box_mesh(a, b, c, {100.0, -50.0, 20.0}, V, T);  // far from the origin: no digits lost
+  const MeshMassProperties mp = mesh_mass_properties(V, T);
+  ASSERT_TRUE(mp.closed());
+  const double m = rho * a * b * c;
+  EXPECT_NEAR(mp.volume_m3, a * b * c, 1e-13);
+  EXPECT_NEAR(mp.centroid_m.x, 100.15, 1e-11);
+  EXPECT_NEAR(mp.centroid_m.z, 20.25, 1e-11);
+  // about the central z axis, and about a parallel edge axis (+ m d^2)
+  const Vec3 cz = mp.centroid_m;
+  EXPECT_NEAR(moment_about_axis_kg_m2(mp, rho, cz, {0, 0, 1}), m * (a * a + b * b) / 12, 1e-10 * m);
+  EXPECT_NEAR(moment_about_axis_kg_m2(mp, rho, {100.0, -50.0, 0}, {0, 0, -2}), m * (a * a + b * b) / 3, 1e-10 * m);
+  // about the body diagonal: d.I.d with the principal moments
+  const Vec3 d = augur::normalized(Vec3{a, b, c});
+  const double Id = m / 12 * ((b * b + c * c) * d.x * d.x + (a * a + c * c) * d.y * d.y + (a * a + b * b) * d.z * d.z);
+  EXPECT_NEAR(moment_about_axis_kg_m2(mp, rho, cz, d), Id, 1e-10 * m);
+  // an open box (one face missing) has no volume: reported, with its unpaired edges
+  T.pop_back();
+  EXPECT_FALSE(mesh_mass_properties(V, T).closed());
+  EXPECT_EQ(mesh_mass_properties(V, T).unpaired_edges, 3);
+  // inward winding: negative volume
+  box_mesh(a, b, c, {}, V, T);
+  for (auto& t : T) std::swap(t[1], t[2]);
+  EXPECT_NEAR(mesh_mass_properties(V, T).volume_m3, -a * b * c, 1e-13);
+}
+
+TEST(MassProperties, TubeMatchesPolygonAndCircle) {
+  std::vector<Vec3> V;
+  Tris T;
+  const double R = 0.05, r = 0.03, h = 0.4, rho = 2700;
+  for (int n : {12, 64, 256}) {
+    tube_mesh(n, R, r, h, V, T);
+    const MeshMassProperties mp = mesh_mass_properties(V, T);
+    ASSERT_TRUE(mp.closed()) << n;
+    const double a = 2 * M_PI / n, m = rho * mp.volume_m3;
+    EXPECT_NEAR(mp.volume_m3, n * std::sin(a) / 2 * (R * R - r * r) * h, 1e-14);
+    const double I = moment_about_axis_kg_m2(mp, rho, {0, 0, 0}, {0, 0, 1});
+    // polygon: exact;  circle: within the deficit
+    EXPECT_NEAR(I, 0.5 * m * (R * R + r * r) * (2 + std::cos(a)) / 3, 1e-12 * I) << n;
+    EXPECT_NEAR(I / (0.5 * m * (R * R + r * r)), 1.0, a * a / 6 * 1.01) << n;
+  }
+}
+
+TEST(MassProperties, ParametricScrewIsClosedAndMatchesShaftPlusHelicoid) {
+  augur::geometry::ScrewParams p;  // D 0.1, d 0.04, pitch 0.1, flight 5 mm, L 0.5, edge D/32
+  for (int starts : {1, 2}) {
+    p.starts = starts;
+    p.axis_point_m = {0.2, 0.1, -0.3};
+    p.axis = {1, 0, 0};
+    const augur::dem::TriMesh mesh = augur::geometry::make_screw(p);
+    EXPECT_EQ(mesh.num_open_edges(), 0);
+    const MeshMassProperties mp = mesh_mass_properties(mesh.vertices(), mesh.triangles());
+    ASSERT_TRUE(mp.closed()) << "unpaired edges " << mp.unpaired_edges;
+    const double rho = 7850, R = 0.05, rs = 0.02, L = p.length_m, t = p.flight_thickness_m;
+    // flights: each start turns through Phi = 2 pi (flighted length - t) / pitch; every
+    // radius carries the axial thickness t, so per radian: t (R^2 - rs^2)/2 of volume
+    // and t (R^4 - rs^4)/4 of polar moment
+    const double z0 = 0.5 * t, Phi = 2 * M_PI * (L - 2 * z0 - t) / p.pitch_m;
+    const double V = M_PI * rs * rs * L + starts * Phi * t * (R * R - rs * rs) / 2;
+    const double I = rho * (M_PI * rs * rs * rs * rs * L / 2 + starts * Phi * t * (R * R * R * R - rs * rs * rs * rs) / 4);
+    // tolerance: the polygon's deficit (angle a <= edge / R per column: a^2/3 on I) and
+    // the last flight sample snapped to a column (at most a of Phi)
+    const double a = p.outer_diameter_m / 32 / R, tol = a * a / 3 + a / Phi;
+    const double Im = moment_about_axis_kg_m2(mp, rho, p.axis_point_m, p.axis);
+    std::printf("screw, %d start(s): V %.6e m^3 (estimate %.6e), I %.6e kg m^2 (estimate %.6e), tolerance %.2e\n", starts,
+                mp.volume_m3, V, Im, I, tol);
+    EXPECT_NEAR(mp.volume_m3 / V, 1, tol);
+    EXPECT_NEAR(Im / I, 1, tol);
+    EXPECT_LT(Im / I, 1) << "an inscribed polygon has less inertia than the circle";
+  }
+}
