@@ -21,6 +21,7 @@
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "dem/simulation.hpp"
+#include "machine/mass_properties.hpp"
 #include "hdf5.h"
 
 namespace fs = std::filesystem;
@@ -144,6 +145,97 @@ TEST(ScenarioLoader, BadInputsGiveOneClearMessage) {
     const std::string msg = error_of(replace(kBase, c.from, c.to));
     EXPECT_TRUE(std::regex_search(msg, std::regex(c.expect))) << c.what << ":\n  got      " << msg << "\n  expected " << c.expect;
   }
+}
+
+// The base scenario with a parametric screw turned by a drive train.
+const std::string kMachine = replace(replace(kBase, "walls:\n", R"(walls:
+  - name: auger
+    type: screw
+    material: grains
+    params: {outer_diameter_m: 0.016, shaft_diameter_m: 0.006, pitch_m: 0.012, flight_thickness_m: 0.002, length_m: 0.03,
+             axis_point_m: [0.01, 0.01, 0.005], axis: [0, 0, 1]}
+    motion: {type: external}
+)"), "output:\n", R"(machine:
+  shaft: {wall: auger, axis_point_m: [0.01, 0.01, 0], axis: [0, 0, -1], inertia_kg_m2: 1.0e-5}
+  gearbox: {ratio: 10, efficiency: 0.9}
+  coupling: {stiffness_Nm_rad: 1.0, damping_Nm_s_rad: 1.0e-4, interval_steps: 10}
+  drive: {type: speed, rpm: 30, rotor_inertia_kg_m2: 1.0e-6}
+output:
+)");
+const std::string kSpeedDrive = "drive: {type: speed, rpm: 30, rotor_inertia_kg_m2: 1.0e-6}";
+std::string nameplate(const std::string& edit_from = "", const std::string& edit_to = "") {
+  std::string np = "drive: {type: induction, nameplate: {power_W: 3730, voltage_V: 460, frequency_Hz: 60, poles: 4, "
+                   "rated_speed_rpm: 1750, breakdown_torque_ratio: 2.5, locked_rotor_torque_ratio: 1.8, rated_current_A: 5.8, "
+                   "rotor_inertia_kg_m2: 0.0131}}";
+  return edit_from.empty() ? np : replace(np, edit_from, edit_to);
+}
+
+// Bad machine input (#4): each one message naming the key, its value and the fix.
+TEST(ScenarioLoader, BadMachineInputsGiveOneClearMessage) {
+  ASSERT_EQ(error_of(kMachine), "(no error)");
+  const std::vector<BadCase> cases = {
+      {"axis across the screw", "axis: [0, 0, -1], inertia", "axis: [0, 1, 0], inertia",
+       R"(^case\.yaml:\d+: machine\.shaft\.axis: a list; expected the axis of wall 'auger' within 1 degree, but \[0, 1, 0\] is 90 degrees off the rotation axis found in its mesh \(through \[0\.01, 0\.01, 0\.005\] m along \[0, 0, 1\]\); set axis_point_m and axis to that axis)"},
+      {"axis beside the screw", "axis_point_m: [0.01, 0.01, 0], axis: [0, 0, -1]", "axis_point_m: [0.012, 0.01, 0], axis: [0, 0, -1]",
+       R"(machine\.shaft\.axis_point_m: a list; expected the axis of wall 'auger' within half the smallest particle radius \(0\.0005 m\), but the axis through \[0\.012, 0\.01, 0\] passes 0\.002 m \(at the wall's end\) from the rotation axis found in its mesh)"},
+      {"gearbox ratio zero", "ratio: 10", "ratio: 0", R"(^case\.yaml:\d+: machine\.gearbox\.ratio: '0'; expected a gear ratio > 0 \(motor speed / shaft speed)"},
+      {"gearbox ratio negative", "ratio: 10", "ratio: -10", R"(machine\.gearbox\.ratio: '-10'; expected a gear ratio > 0)"},
+      {"breakdown torque below rated", kSpeedDrive, nameplate("breakdown_torque_ratio: 2.5", "breakdown_torque_ratio: 0.8"),
+       R"(machine\.drive\.nameplate\.breakdown_torque_ratio: '0\.8'; expected T_b/T_N > 1: the breakdown torque above the rated torque)"},
+      {"rated speed at synchronous", kSpeedDrive, nameplate("rated_speed_rpm: 1750", "rated_speed_rpm: 1800"),
+       R"(^case\.yaml:\d+: machine\.drive\.nameplate\.rated_speed_rpm: '1800'; expected a consistent nameplate: .*below the synchronous speed 1800 rpm \(4 poles, 60 Hz\))"},
+      {"rated speed above synchronous", kSpeedDrive, nameplate("rated_speed_rpm: 1750", "rated_speed_rpm: 1900"),
+       R"(machine\.drive\.nameplate\.rated_speed_rpm: '1900'; expected a consistent nameplate: .*below the synchronous speed)"},
+      {"locked-rotor torque zero", kSpeedDrive, nameplate("locked_rotor_torque_ratio: 1.8", "locked_rotor_torque_ratio: 0"),
+       R"(machine\.drive\.nameplate\.locked_rotor_torque_ratio: '0'; expected T_LR/T_N > 0: a motor that starts)"},
+      {"locked-rotor torque above breakdown", kSpeedDrive, nameplate("locked_rotor_torque_ratio: 1.8", "locked_rotor_torque_ratio: 3"),
+       R"(machine\.drive\.nameplate\.locked_rotor_torque_ratio: '3'; expected a consistent nameplate: .*below the breakdown torque ratio 2\.5)"},
+      {"rated speed missing", kSpeedDrive, nameplate("rated_speed_rpm: 1750, ", ""),
+       R"(machine\.drive\.nameplate\.rated_speed_rpm: \(nothing\); expected a number \(required\): the rated speed)"},
+      {"dc motor without its torque constant", kSpeedDrive, "drive: {type: dc, voltage_V: 12, resistance_ohm: 2}",
+       R"(machine\.drive\.torque_constant_Nm_A: \(nothing\); expected a number \(required\))"},
+      {"coupling too stiff for the interval", "stiffness_Nm_rad: 1.0,", "stiffness_Nm_rad: 1000.0,",
+       R"(^case\.yaml:\d+: machine\.coupling\.interval_steps: '10'; expected an exchange interval short against the torsional mode: omega_c K dt = 1\.6\d* > 0\.2 .*; lower interval_steps to 1, lower stiffness_Nm_rad to 15\.\d*, or use type: rigid)"},
+      {"rigid coupling with a stiffness", "coupling: {stiffness_Nm_rad", "coupling: {type: rigid, stiffness_Nm_rad",
+       R"(machine\.coupling\.stiffness_Nm_rad: '1\.0'; expected no torsional parameters with type: rigid)"},
+      {"inertia and density", "inertia_kg_m2: 1.0e-5}", "inertia_kg_m2: 1.0e-5, density_kg_m3: 7800}",
+       R"(machine\.shaft\.density_kg_m3: '7800'; expected no density with inertia_kg_m2 given)"},
+      {"screw too coarse for the particles", "axis: [0, 0, 1]}", "axis: [0, 0, 1], target_edge_m: 0.004}\n    # fine particles",
+       R"(machine\.shaft\.wall: 'auger'; expected a mesh fine enough for the particles, but wall 'auger''s facets cut .* m inside its surface of revolution .*; refine it to edges <= )"},
+  };
+  for (const auto& c : cases) {
+    std::string text = replace(kMachine, c.from, c.to);
+    if (c.to.find("# fine particles") != std::string::npos) text = replace(text, "diameter_m: 0.002", "diameter_m: 0.0002");
+    const std::string msg = error_of(text);
+    EXPECT_TRUE(std::regex_search(msg, std::regex(c.expect))) << c.what << ":\n  got      " << msg << "\n  expected " << c.expect;
+  }
+}
+
+// The shaft's inertia from its wall's closed mesh and a density (machine/mass_properties.hpp);
+// an open mesh encloses no volume and is refused.
+TEST(ScenarioLoader, MachineShaftInertiaFromMesh) {
+  // a light screw (J ~ 3e-8 kg m^2 in water-dense material): a soft coupling keeps omega_c K dt small
+  const std::string no_J = replace(replace(kMachine, ", inertia_kg_m2: 1.0e-5}", "}"), "stiffness_Nm_rad: 1.0,", "stiffness_Nm_rad: 0.001,");
+  const Scenario a = parse_scenario(no_J, "case.yaml");
+  const Scenario b = parse_scenario(replace(no_J, "axis: [0, 0, -1]}", "axis: [0, 0, -1], density_kg_m3: 7800}"), "case.yaml");
+  ASSERT_TRUE(a.machine && b.machine);
+  const auto& mesh = *a.model.walls[0].mesh;
+  const auto mp = augur::machine::mesh_mass_properties(mesh.vertices(), mesh.triangles());
+  const double J = augur::machine::moment_about_axis_kg_m2(mp, 1000, {0.01, 0.01, 0}, {0, 0, 1});
+  EXPECT_NEAR(a.machine->train.screw_inertia_kg_m2, J, 1e-12 * J) << "default: the wall material's density";
+  EXPECT_NEAR(b.machine->train.screw_inertia_kg_m2, 7.8 * J, 1e-12 * J);
+  EXPECT_NEAR(b.machine->shaft_mass_kg, 7800 * mp.volume_m3, 1e-12);
+  // a driven sheet (two triangles, open): no volume, no inertia
+  const fs::path dir = scratch("open_shaft");
+  std::ofstream(dir / "sheet.stl") << "solid s\nfacet normal 0 0 1\nouter loop\nvertex 2 2 10\nvertex 18 2 10\nvertex 18 18 10\n"
+                                      "endloop\nendfacet\nfacet normal 0 0 1\nouter loop\nvertex 2 2 10\nvertex 18 18 10\nvertex 2 18 10\n"
+                                      "endloop\nendfacet\nendsolid s\n";
+  std::string sheet = replace(no_J, "    type: screw\n", "    type: mesh\n    file: sheet.stl\n    unit_scale: 0.001\n");
+  sheet = replace(sheet, "    params: {outer_diameter_m: 0.016, shaft_diameter_m: 0.006, pitch_m: 0.012, flight_thickness_m: 0.002, length_m: 0.03,\n"
+                         "             axis_point_m: [0.01, 0.01, 0.005], axis: [0, 0, 1]}\n", "");
+  const std::string msg = error_of(sheet, (dir / "case.yaml").string());
+  EXPECT_TRUE(std::regex_search(msg, std::regex(R"(machine\.shaft\.inertia_kg_m2: \(nothing\); expected a closed mesh to compute the inertia from, but wall 'auger' has 4 edges without their opposite .*give inertia_kg_m2)")))
+      << msg;
 }
 
 TEST(ScenarioLoader, BadMeshesAreNamed) {
@@ -329,6 +421,34 @@ TEST(Run, MassLedgerCloses) {
   EXPECT_NEAR(L.inserted_kg, 300 * 1000 * M_PI / 6 * 8e-9 + 0.005 * 0.12, 0.005 * 0.12 * 0.05);
   EXPECT_NEAR(L.inserted_kg, sim.particle_mass_kg() + L.discharged_kg + L.lost_kg, 1e-12 * L.inserted_kg);
   EXPECT_EQ(L.inserted, static_cast<std::int64_t>(sim.state().particles.size()) + L.discharged + L.lost);
+}
+
+// A particle shot through a housing wall (it crosses the 2 mm wall between two
+// steps) leaves the domain: the run reports it as lost mass in summary.json and
+// warns at the end.  The same particle at 5 m/s stays inside: nothing is lost.
+TEST(Run, ParticleThroughTheHousingIsCountedLost) {
+  std::string text = replace(kBase, "  rayleigh_fraction: 0.2\n", "  rayleigh_fraction: 0.2\n  impact_speed_m_s: 1.0\n");
+  text = replace(text, "  lo_m: [0, 0, 0]\n  hi_m: [0.02, 0.02, 0.04]\n", "  lo_m: [-0.03, -0.03, -0.01]\n  hi_m: [0.03, 0.03, 0.11]\ngravity_m_s2: [0, 0, 0]\n");
+  text = replace(text, "  - {name: box, type: box, material: grains, lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}\n",
+                 "  - {name: tube, type: housing, material: grains, params: {shape: tube, screw_outer_diameter_m: 0.03, clearance_m: 0.002,\n"
+                 "     length_m: 0.1, wall_thickness_m: 0.002, axis_point_m: [0, 0, 0], axis: [0, 0, 1]}}\n");
+  text = replace(text, "region: {box: {lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}}", "region: {box: {lo_m: [-0.002, -0.002, 0.048], hi_m: [0.002, 0.002, 0.052]}}");
+  text = replace(text, "    count: 300\n", "    count: 1\n");
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
+  const double mass = 1000 * M_PI / 6 * 8e-9;
+  for (double v : {500.0, 5.0}) {
+    const fs::path d = scratch("lost" + std::to_string(static_cast<int>(v)));
+    std::ofstream(d / "case.yaml") << replace(text, "velocity_jitter_m_s: 0.1", "velocity_m_s: [" + std::to_string(v) + ", 0, 0]");
+    const int rc = std::system((augur + " run " + (d / "case.yaml").string() + " --out " + (d / "run").string() + " --quiet 2>" +
+                                (d / "err.txt").string()).c_str());
+    ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << slurp(d / "err.txt");
+    const std::string sum = slurp(d / "run" / "summary.json"), err = slurp(d / "err.txt");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(sum, m, std::regex(R"re("lost_kg": ([-0-9.e+]+))re"))) << sum;
+    const bool through = v > 100;
+    EXPECT_NEAR(std::stod(m[1].str()), through ? mass : 0.0, 1e-9 * mass) << v << " m/s";
+    EXPECT_EQ(err.find("1 particles (4.18879e-06 kg) left the domain and were counted as lost") != std::string::npos, through) << err;
+  }
 }
 
 // The command line: exit codes and --help.
