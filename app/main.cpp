@@ -153,6 +153,16 @@ int cmd_check(const std::vector<std::string>& a) {
               "  bound min(0.5 t_R, t_H/10) = %.4g s; %.0f steps for %.4g s\n",
               scenario.c_str(), sc.model.dt_s, sc.model.dt_s / b.rayleigh_time_s, b.rayleigh_time_s, b.contact_time_s,
               b.impact_speed_m_s, b.bound_s, std::ceil(sc.end_s / sc.model.dt_s), sc.end_s);
+  if (sc.machine) {
+    const auto& ms = *sc.machine;
+    std::printf("  machine: shaft '%s', J = %.4g kg m^2", ms.wall_name.c_str(), ms.train.screw_inertia_kg_m2);
+    if (ms.shaft_mass_kg > 0)
+      std::printf(" (from its mesh: %.4g kg at %.4g kg/m^3)", ms.shaft_mass_kg, ms.shaft_density_kg_m3);
+    if (ms.train.coupling.compliant)
+      std::printf("; torsional coupling, omega_c K dt = %.3g (limit 0.2)\n", ms.coupling_omega_dt);
+    else
+      std::printf("; rigid coupling\n");
+  }
   return kExitOk;
 }
 

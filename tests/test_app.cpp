@@ -383,22 +383,28 @@ TEST(Run, MachineRunResumesBitwise) {
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/drum.yaml";
   const std::vector<std::string> sets = {"time.end_s=0.03", "fill[0].count=300", "machine.drive.start_s=0",
                                          "machine.drive.ramp_s=0.01", "output.series_interval_s=0.001"};
-  const Scenario sc = augur::app::load_scenario(file, sets);
-  ASSERT_TRUE(sc.machine.has_value());
-  const fs::path a = scratch("machine_whole"), b = scratch("machine_resumed");
-  augur::app::RunOptions opt;
-  opt.progress = false;
-  opt.threads = 1;
-  opt.out_dir = a.string();
-  ASSERT_EQ(augur::app::run_scenario(sc, opt), 0);
-  opt.out_dir = b.string();
-  opt.interrupt_after_steps = 777;  // not a multiple of the coupling interval
-  ASSERT_EQ(augur::app::run_scenario(sc, opt), augur::app::kExitInterrupted);
-  opt.interrupt_after_steps = -1;
-  opt.threads = 0;
-  ASSERT_EQ(augur::app::resume_run(b.string(), opt), 0);
-  EXPECT_EQ(hash_of(slurp(a / "summary.json")), hash_of(slurp(b / "summary.json")));
-  EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
+  // the demo's torsional coupling, and a rigid one (with a slip clutch)
+  const std::string drum = slurp(file);
+  for (const std::string coupling : {"", "  coupling: {type: rigid, interval_steps: 10, limiter: {type: slip_clutch, limit_Nm: 0.05}}\n"}) {
+    const std::string text = coupling.empty() ? drum : replace(drum, "  coupling: {stiffness_Nm_rad: 20, damping_Nm_s_rad: 0.1, interval_steps: 10}\n", coupling);
+    const Scenario sc = parse_scenario(text, file, sets);
+    ASSERT_TRUE(sc.machine.has_value());
+    EXPECT_EQ(sc.machine->train.coupling.compliant, coupling.empty());
+    const fs::path a = scratch("machine_whole"), b = scratch("machine_resumed");
+    augur::app::RunOptions opt;
+    opt.progress = false;
+    opt.threads = 1;
+    opt.out_dir = a.string();
+    ASSERT_EQ(augur::app::run_scenario(sc, opt), 0);
+    opt.out_dir = b.string();
+    opt.interrupt_after_steps = 777;  // not a multiple of the coupling interval
+    ASSERT_EQ(augur::app::run_scenario(sc, opt), augur::app::kExitInterrupted);
+    opt.interrupt_after_steps = -1;
+    opt.threads = 0;
+    ASSERT_EQ(augur::app::resume_run(b.string(), opt), 0);
+    EXPECT_EQ(hash_of(slurp(a / "summary.json")), hash_of(slurp(b / "summary.json"))) << (coupling.empty() ? "torsional" : "rigid");
+    EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
+  }
 }
 
 // inserted = present + discharged + lost, with an inlet, an outlet and an open side.
