@@ -9,6 +9,7 @@
 
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#include "app/sweep.hpp"
 #include "bench/bench.hpp"
 #include "geometry/mesh_command.hpp"
 
@@ -26,6 +27,7 @@ commands:
   run SCENARIO.yaml   run a scenario (augur run --help)
   bench settle        settle benchmark, Augur vs LAMMPS side by side (augur bench settle --help)
   check SCENARIO.yaml validate a scenario and print the derived time step, without running
+  sweep SCENARIO.yaml run a parameter study, --vary KEY=a:b:step ... (augur sweep --help)
   mesh                generate screws and housings, inspect mesh and CAD files (augur mesh --help)
   version             print the version
 
@@ -186,6 +188,7 @@ int main(int argc, char** argv) {
     }
     if (cmd == "run") return cmd_run(args);
     if (cmd == "check") return cmd_check(args);
+    if (cmd == "sweep") return augur::app::sweep_command(args, "/proc/self/exe");
     if (cmd == "bench") return cmd_bench(args);
     if (cmd == "mesh") return augur::geometry::mesh_command(args);
     throw BadArgs{"unknown command '" + cmd + "' (see augur --help)"};

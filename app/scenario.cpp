@@ -665,6 +665,13 @@ void read_induction(Obj& d, MachineSpec& ms) {
     v.f_base_Hz = f;
     v.f_start_Hz = st.num("start_frequency_Hz", 0.0, "a frequency >= 0 (Hz)", non_negative);
     v.f_target_Hz = st.num("frequency_Hz", f, "a frequency > 0 (Hz)", positive);
+    // shaft_rpm: the frequency whose synchronous speed, through the gearbox, is this shaft speed
+    // (the shaft then runs below it by the load's slip)
+    if (st.has("shaft_rpm")) {
+      if (st.has("frequency_Hz")) st.fail("shaft_rpm", "either frequency_Hz or shaft_rpm, not both");
+      const double n = st.num("shaft_rpm", "a target shaft speed > 0 (rev/min)", positive);
+      v.f_target_Hz = n * ms.train.gear.ratio * drive.motor.poles / 120.0;
+    }
     v.ramp_time_s = st.num("ramp_s", 5.0, "a ramp time >= 0 (s)", non_negative);
     v.V_boost_V = st.num("boost_V", 0.0, "a boost voltage >= 0 (V)", non_negative);
     v.t_on_s = t_on;
