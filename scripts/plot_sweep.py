@@ -4,8 +4,9 @@
 usage: /usr/bin/python3 scripts/plot_sweep.py DIR
 
 Reads DIR/sweep.json (written with DIR/sweep.csv by augur sweep) and writes
-DIR/mass_flow_vs_speed.png and DIR/power_vs_speed.png: the measured mean shaft
-speed on the x axis, one line per value of the other varied key (the paper's
+DIR/mass_flow_vs_speed.png and DIR/power_vs_speed.png (screw shaft, material and
+electrical power): the measured mean shaft speed on the x axis, one line per value
+of the other varied key (the paper's
 Figs. 12-13 for --vary screw.rpm=... --vary screw.pitch_m=...).  Cases that did not
 complete are left out.
 """
@@ -35,21 +36,22 @@ def main(d):
         groups.setdefault(label(r), []).append(r)
     plots = [("mass_flow_vs_speed.png", "mass flow (kg/h)", [("mass_flow_kg_s", 3600.0, "")]),
              ("power_vs_speed.png", "power (W)", [("shaft_power_W", 1.0, "screw shaft"),
+                                                 ("material_power_W", 1.0, "into the material"),
                                                  ("electrical_power_W", 1.0, "electrical")])]
+    styles = {"": "o-", "screw shaft": "o-", "into the material": "^:", "electrical": "s--"}
     for name, ylabel, series in plots:
         fig, ax = plt.subplots(figsize=(6, 4.2))
-        for g, rs in sorted(groups.items()):
+        for i, (g, rs) in enumerate(sorted(groups.items())):
             rs = sorted(rs, key=lambda r: r["shaft_speed_rpm"])
             for col, scale, what in series:
                 pts = [(r["shaft_speed_rpm"], r[col] * scale) for r in rs if r.get(col) is not None]
                 if not pts:
                     continue
                 x, y = zip(*pts)
-                style = "o-" if what in ("", "screw shaft") else "s--"
-                ax.plot(x, y, style, label=(g + (" (" + what + ")" if what else "")))
+                ax.plot(x, y, styles[what], color="C%d" % i, label=(g + (" (" + what + ")" if what else "")))
         ax.set_xlabel("shaft speed (rpm)")
         ax.set_ylabel(ylabel)
-        ax.set_title(sweep["scenario"])
+        ax.set_title(os.path.basename(sweep["scenario"]))
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
         fig.tight_layout()
