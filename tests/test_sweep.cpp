@@ -6,7 +6,9 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -182,4 +184,37 @@ TEST(Sweep, TwoByTwoTableHasOneRowPerCase) {
   ASSERT_EQ(run_augur(args + " --reuse", out), 0) << out;
   EXPECT_NE(out.find("4/4 case_003: kept"), std::string::npos) << out;
   EXPECT_EQ(read(dir / "sweep.csv"), before);
+}
+
+TEST(Sweep, SigtermStopsTheCasesWithCheckpointsAndWritesTheTable) {
+  const fs::path dir = scratch("stop");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string sc = kScenarios + "screw_conveyor.yaml", out = dir.string(), log = (dir / "sweep_log.txt").string();
+    if (!std::freopen(log.c_str(), "w", stderr)) ::_exit(126);
+    ::execl(kAugur.c_str(), "augur", "sweep", sc.c_str(), "--vary", "screw.rpm=30,60", "--set", "time.end_s=5",
+            "--jobs", "1", "--no-plots", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // wait until the first case is under way (a few series rows), then stop the sweep
+  const fs::path series = dir / "case_000" / "series.csv";
+  for (int k = 0; k < 600; ++k) {
+    std::ifstream f(series);
+    std::string line;
+    int n = 0;
+    while (std::getline(f, line)) ++n;
+    if (n >= 3) break;
+    ::usleep(100000);
+  }
+  ::kill(pid, SIGTERM);
+  int st = 0;
+  ASSERT_EQ(::waitpid(pid, &st, 0), pid);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130) << read(dir / "sweep_log.txt");
+  EXPECT_TRUE(fs::exists(dir / "case_000" / "checkpoint.bin"));  // augur run --resume continues it
+  EXPECT_FALSE(fs::exists(dir / "case_001"));                   // not started
+  const std::string csv = read(dir / "sweep.csv");
+  EXPECT_NE(csv.find("\ncase_000,30,interrupted,130,"), std::string::npos) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2) << csv;
 }
