@@ -214,7 +214,7 @@ void write_table(const fs::path& out, const std::string& scenario, const std::ve
   csv << "\n";
   io::JsonValue::Array rows;
   for (const Case& c : cases) {
-    if (c.exit_code < 0 && !fs::exists(c.dir / "summary.json")) continue;  // never started
+    if (c.exit_code < 0) continue;  // not run (interrupted sweep): an old summary there is not this case's
     std::string status = c.exit_code == 0 ? "completed" : "failed";
     bool tripped = false;
     std::map<std::string, double> f;
