@@ -57,7 +57,7 @@ machine:
     inertia_kg_m2: 0.075        # steel tube 139 x 6 mm and 5 mm flights over 0.49 m
     bearing: {coulomb_Nm: 0.5, viscous_Nm_s: 0.01}
   gearbox: {ratio: 20, efficiency: 0.94, rated_output_torque_Nm: 16}
-  coupling: {stiffness_Nm_rad: 2000, damping_Nm_s_rad: 2, interval_steps: 10}
+  coupling: {stiffness_Nm_rad: 2000, damping_Nm_s_rad: 2, interval_steps: 8}   # omega_c K dt = 0.17 (bound 0.2)
   drive:
     type: induction
     start_s: 0.1
