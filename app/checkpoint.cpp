@@ -10,7 +10,7 @@
 namespace augur::app {
 namespace {
 
-constexpr char kMagic[8] = {'A', 'U', 'G', 'C', 'K', 'P', 'T', '1'};
+constexpr char kMagic[8] = {'A', 'U', 'G', 'C', 'K', 'P', 'T', '2'};
 
 // One traversal of every State field serves both directions.
 template <class IO>
@@ -40,6 +40,11 @@ void visit(IO& io, dem::State& s) {
   io.vec(L.inlet_kg);
   io.vec(L.inlet_debt_kg);
   io.vec(L.inlet_next_diameter_m);
+  dem::EnergyLedger& E = s.energy;
+  for (double* x : {&E.pair_normal_J, &E.pair_tangential_J, &E.pair_rolling_J, &E.wall_normal_J, &E.wall_tangential_J,
+                    &E.wall_rolling_J, &E.inserted_J, &E.discharged_J, &E.lost_J})
+    io.pod(*x);
+  io.vec(E.wall_work_J);
   auto rng = s.rng.state();
   io.pod(rng);
   s.rng.set_state(rng);
@@ -111,6 +116,9 @@ dem::State read_checkpoint(const std::string& path, std::vector<double>* extra) 
   const std::uint64_t size = std::filesystem::file_size(path);
   char magic[8] = {};
   in.read(magic, sizeof magic);
+  if (size >= sizeof magic && std::memcmp(magic, kMagic, sizeof magic - 1) == 0 && magic[7] != kMagic[7])
+    throw std::runtime_error("checkpoint '" + path + "' has format version " + magic[7] + ", this build reads " +
+                             kMagic[7] + ": resume it with the build that wrote it, or start the run again");
   if (size < sizeof magic || std::memcmp(magic, kMagic, sizeof magic) != 0)
     throw std::runtime_error("'" + path + "' is not an Augur checkpoint");
   Reader r{in, path, size - sizeof magic};

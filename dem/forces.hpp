@@ -47,6 +47,9 @@ inline void wall_contact(const Model& model, State& st, std::size_t i, const Vec
                                                                       : ws.X_WB.p + w.moment_point;
   load.force_N -= cf.force;
   load.torque_Nm -= cross(c - M, cf.force) + tc;
+  th.dissipated_J[3] += cf.d_n;
+  th.dissipated_J[4] += cf.d_t;
+  th.dissipated_J[5] += cf.d_r;
   ++th.wall_contacts;
   th.max_overlap_ratio = std::max(th.max_overlap_ratio, delta / R);
 }
@@ -169,6 +172,7 @@ struct PairBatch {
   // force on i, torques on i and j, overlap / min radius
   double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
   double ratio[kSize];
+  double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J)
 };
 
 template <class Law, bool kSingleMaterial>
@@ -202,6 +206,7 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     bt.tix[c] = ti.x, bt.tiy[c] = ti.y, bt.tiz[c] = ti.z;
     bt.tjx[c] = tj.x, bt.tjy[c] = tj.y, bt.tjz[c] = tj.z;
     bt.ratio[c] = kin.delta / std::min(ri, rj);
+    bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
   }
 }
 
@@ -229,6 +234,7 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
     for (auto& wl : th.wall_loads) wl = {};
     th.pair_contacts = th.wall_contacts = 0;
     th.max_overlap_ratio = 0;
+    for (double& d : th.dissipated_J) d = 0;
 
     // raw pointers and local counters: stores into the force arrays cannot then
     // alias the list bounds or the counters, which stay in registers
@@ -250,6 +256,7 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
     const std::size_t side_lo = static_cast<std::size_t>(th.lo);
     std::int64_t pair_contacts = 0;
     double max_overlap_ratio = 0;
+    double d_n = 0, d_t = 0, d_r = 0;  // dissipated in pair contacts, summed in pair order
     PairBatch batch;
     int nb = 0;  // pairs in the batch (a local: the stores into the batch cannot alias it)
     // the batch's contacts: evaluated, then added to both particles, history stored back
@@ -272,6 +279,9 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
         if constexpr (Law::kTangentialHistory) hist_xi[batch.k[c]] = batch.xi[c];
         if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
         max_overlap_ratio = std::max(max_overlap_ratio, batch.ratio[c]);
+        d_n += batch.d_n[c];
+        d_t += batch.d_t[c];
+        d_r += batch.d_r[c];
       }
       pair_contacts += batch.n;
       batch.n = 0;
@@ -322,6 +332,7 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
     flush();
     th.pair_contacts += pair_contacts;
     th.max_overlap_ratio = std::max(th.max_overlap_ratio, max_overlap_ratio);
+    th.dissipated_J[0] = d_n, th.dissipated_J[1] = d_t, th.dissipated_J[2] = d_r;
 #pragma omp barrier
     // add the other threads' contributions to this thread's particles, in thread order
     if (nthreads > 1) {
@@ -353,6 +364,7 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
   rep.pair_contacts = rep.wall_contacts = 0;
   rep.max_overlap_ratio = 0;
   rep.wall_loads.assign(model.walls.size(), WallLoad{});
+  EnergyLedger& E = st.energy;
   for (const auto& th : ws.threads) {
     rep.pair_contacts += th.pair_contacts;
     rep.wall_contacts += th.wall_contacts;
@@ -361,6 +373,20 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
       rep.wall_loads[w].force_N += th.wall_loads[w].force_N;
       rep.wall_loads[w].torque_Nm += th.wall_loads[w].torque_Nm;
     }
+    E.pair_normal_J += th.dissipated_J[0];
+    E.pair_tangential_J += th.dissipated_J[1];
+    E.pair_rolling_J += th.dissipated_J[2];
+    E.wall_normal_J += th.dissipated_J[3];
+    E.wall_tangential_J += th.dissipated_J[4];
+    E.wall_rolling_J += th.dissipated_J[5];
+  }
+  // work of the walls' motion on the particles this step: dt (F.v_wall(M) + T_M.w), F, T_M the particles' load on it
+  E.wall_work_J.resize(model.walls.size(), 0.0);
+  for (std::size_t w = 0; w < model.walls.size(); ++w) {
+    const WallState& s = st.walls[w];
+    if (model.walls[w].motion.kind == WallMotion::Kind::fixed) continue;
+    const Vec3 v_M = s.velocity_at(s.X_WB.to_world(model.walls[w].moment_point));
+    E.wall_work_J[w] -= dt * (dot(rep.wall_loads[w].force_N, v_M) + dot(rep.wall_loads[w].torque_Nm, s.w_WB));
   }
 }
 

@@ -76,6 +76,31 @@ struct MassLedger {
   std::vector<double> inlet_next_diameter_m;  // per inlet: size drawn for the next particle (0: none yet)
 };
 
+// Where the particles' mechanical energy went (J, integrals since the start of the run).
+// Contact dissipation per contact and step, from the contact law as the kernel
+// evaluates it (v: relative velocity of the contact points at the half step,
+// f_n: normal force, m*: effective mass, U_t, U_r: spring energies; the
+// pieces' headers in dem/contact/ give each):
+//   normal      c_n v_n (v_n + dt/2 f_n / m*) dt      dashpot power F_d.v_n, v_n taken at the end of the
+//                                                    step through the contact's own half kick (exact for
+//                                                    an isolated impact under velocity Verlet)
+//   tangential  sticking: c_t |v_t|^2 dt              the dashpot
+//               sliding:  -F_t.v_t dt - (U_t' - U_t)  work not kept by the capped spring: mu F_el x slip
+//   rolling     CDT: -M_r.w_r dt; EPSD: as tangential (dashpot while elastic, work not kept once plastic)
+// Every term is >= 0 up to O(dt^2); the sums are reduced per thread, then in
+// thread order (bitwise identical for a thread count).
+struct EnergyLedger {
+  double pair_normal_J = 0, pair_tangential_J = 0, pair_rolling_J = 0;  // particle-particle contacts
+  double wall_normal_J = 0, wall_tangential_J = 0, wall_rolling_J = 0;  // particle-wall contacts
+  double inserted_J = 0;     // kinetic + gravitational energy of particles placed by fills and inlets
+  double discharged_J = 0;   // ... carried away by particles leaving through outlets
+  double lost_J = 0;         // ... by particles leaving the domain (non-finite states count 0)
+  std::vector<double> wall_work_J;  // per wall: work its motion did on the particles, sum dt F.v_wall
+  double dissipated_J() const {
+    return pair_normal_J + pair_tangential_J + pair_rolling_J + wall_normal_J + wall_tangential_J + wall_rolling_J;
+  }
+};
+
 struct State {
   double time_s = 0;
   std::int64_t step = 0;
@@ -84,6 +109,7 @@ struct State {
   WallList wall_contacts;
   std::vector<WallState> walls;
   MassLedger ledger;
+  EnergyLedger energy;
   Rng rng;
   std::int64_t next_id = 0;
   std::int64_t list_builds = 0;
@@ -107,6 +133,7 @@ struct Workspace {
     std::vector<WallLoad> wall_loads;
     std::int64_t pair_contacts = 0, wall_contacts = 0;
     double max_overlap_ratio = 0;
+    double dissipated_J[6] = {};      // this step: pair normal, tangential, rolling; wall normal, tangential, rolling
     std::vector<ClosestPoint> cps;        // mesh candidates of one particle
     std::vector<std::uint8_t> accepted;
   };

@@ -30,6 +30,7 @@ Simulation::Simulation(Model model, std::uint64_t seed) : model_(std::move(model
   state_.ledger.inlet_kg.assign(model_.inlets.size(), 0.0);
   state_.ledger.inlet_debt_kg.assign(model_.inlets.size(), 0.0);
   state_.ledger.inlet_next_diameter_m.assign(model_.inlets.size(), 0.0);
+  state_.energy.wall_work_J.assign(model_.walls.size(), 0.0);
   set_threads(1);
 }
 
@@ -92,6 +93,7 @@ std::size_t Simulation::add_particle(int material, double radius_m, const Vec3& 
   const std::size_t i = state_.particles.add(state_.next_id++, material, radius_m, rho, x, v, w);
   state_.ledger.inserted_kg += state_.particles.mass[i];
   ++state_.ledger.inserted;
+  state_.energy.inserted_J += mechanical_energy(i);
   state_.lists_valid = false;
   return i;
 }
@@ -110,6 +112,14 @@ void Simulation::refresh_forces() {
   forces_(model_, state_, ws_, report_);
   model_.dt_s = dt;
   report_.rebuilt = true;
+}
+
+// kinetic (translation, rotation) + gravitational energy of particle i (J); 0 for a non-finite state
+double Simulation::mechanical_energy(std::size_t i) const {
+  const Particles& P = state_.particles;
+  const double e = 0.5 * P.mass[i] * norm2(P.v[i]) + 0.5 / P.inv_inertia[i] * norm2(P.omega[i]) -
+                   P.mass[i] * dot(model_.gravity_m_s2, P.x[i]);
+  return std::isfinite(e) ? e : 0.0;
 }
 
 double Simulation::drift(int& leaving) {
@@ -164,6 +174,7 @@ void Simulation::remove_sinks(int leaving) {
       keep[i] = 0;
       M.lost_kg += P.mass[i];
       ++M.lost;
+      state_.energy.lost_J += mechanical_energy(i);
       continue;
     }
     for (std::size_t k = 0; k < model_.outlets.size(); ++k)
@@ -172,6 +183,7 @@ void Simulation::remove_sinks(int leaving) {
         M.discharged_kg += P.mass[i];
         M.outlet_kg[k] += P.mass[i];
         ++M.discharged;
+        state_.energy.discharged_J += mechanical_energy(i);
         break;
       }
   }
@@ -225,7 +237,8 @@ Energies Simulation::energies() const {
 
 void Simulation::restore(State s) {
   state_ = std::move(s);
-  if (state_.walls.size() != model_.walls.size()) throw std::invalid_argument("checkpoint has a different number of walls");
+  if (state_.walls.size() != model_.walls.size() || state_.energy.wall_work_J.size() != model_.walls.size())
+    throw std::invalid_argument("checkpoint has a different number of walls");
   partition_threads();
 }
 
@@ -273,6 +286,11 @@ std::uint64_t Simulation::state_hash() const {
   H.pod(state_.ledger.inserted_kg);
   H.pod(state_.ledger.discharged_kg);
   H.pod(state_.ledger.lost_kg);
+  const EnergyLedger& E = state_.energy;
+  for (double x : {E.pair_normal_J, E.pair_tangential_J, E.pair_rolling_J, E.wall_normal_J, E.wall_tangential_J,
+                   E.wall_rolling_J, E.inserted_J, E.discharged_J, E.lost_J})
+    H.pod(x);
+  H.vec(E.wall_work_J);
   H.pod(state_.rng.state());
   H.pod(state_.next_id);
   return H.h;

@@ -72,6 +72,7 @@ class Simulation {
 
  private:
   void validate() const;
+  double mechanical_energy(std::size_t i) const;
   // returns max displacement since the last list build; `leaving` counts the
   // particles now outside the domain or inside an outlet (the sinks' scan, fused)
   double drift(int& leaving);

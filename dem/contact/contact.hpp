@@ -31,6 +31,8 @@ struct ContactForce {
   Vec3 f_t;      // its tangential part (N), for the torque r x F_t
   Vec3 m_roll;   // rolling-resistance moment on i (N m)
   double f_n = 0;  // normal force magnitude, >= 0 or negative in tension (N)
+  // energy dissipated over the step (J): normal dashpot, tangential, rolling (dem/model.hpp EnergyLedger)
+  double d_n = 0, d_t = 0, d_r = 0;
 };
 
 // Rotates a history vector into the tangent plane of n, keeping its magnitude

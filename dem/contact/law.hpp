@@ -34,16 +34,25 @@ struct ContactLaw {
     // tangential: spring-dashpot with Coulomb limit
     const Vec3 v_t = k.v_rel - v_n * k.n;
     Vec3 f_t;
+    double d_t = 0;
     if constexpr (kTangentialHistory) {
       // every registered dashpot has c ~ sqrt(S m*), so c_t = c_n sqrt(S_t/S_n), a constant of the pair
       const double c_t = c_n * Normal::tangential_damping_ratio(c);
-      f_t = Tangential::force(c, no.s_t, c_t, no.f_el, k.n, v_t, dt, *h.xi);  // Coulomb limit on the elastic force
+      const double kick = 0.5 * dt * 3.5 / k.m_eff;  // solid spheres: contact-point mobility 1/m + R^2/I = 3.5/m
+      const double xi2 = norm2(*h.xi);  // the rotation into the tangent plane keeps |xi|
+      f_t = Tangential::force(c, no.s_t, c_t, no.f_el, k.n, v_t, dt, kick, *h.xi, d_t);  // Coulomb limit on the elastic force
+      // the spring's energy 1/2 S_t xi^2 also changes with S_t(delta) at fixed xi, without any
+      // force's work (Mindlin with an overlap-dependent S_t): counted against the dissipation
+      d_t += 0.5 * xi2 * Normal::tangential_stiffness_rate(no, k.delta) * v_n * dt;
     }
     // rolling resistance
     Vec3 m_roll;
+    double d_r = 0;
     // (its limit mu_r R* F_n, like the Coulomb limit, on the elastic normal force)
-    if constexpr (!std::is_same_v<Rolling, NoRolling>) m_roll = Rolling::moment(c, k, no.f_el, no.s_n, dt, h.m_roll);
-    return {f_n * k.n + f_t, f_t, m_roll, f_n};
+    if constexpr (!std::is_same_v<Rolling, NoRolling>) m_roll = Rolling::moment(c, k, no.f_el, no.s_n, dt, h.m_roll, d_r);
+    // dashpot power c_n v_n^2, v_n advanced to the end of the step by this contact's half kick
+    const double d_n = c_n * v_n * (v_n + (0.5 * dt / k.m_eff) * f_n) * dt;
+    return {f_n * k.n + f_t, f_t, m_roll, f_n, d_n, d_t, d_r};
   }
 
   // Elastic energy stored in one contact (normal + tangential + rolling springs), J.

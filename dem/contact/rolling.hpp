@@ -14,7 +14,10 @@ namespace augur::dem {
 struct NoRolling {
   static constexpr const char* kName = "none";
   static constexpr bool kHasHistory = false;
-  static Vec3 moment(const PairCoeffs&, const ContactKinematics&, double, double, double, Vec3*) { return {}; }
+  static Vec3 moment(const PairCoeffs&, const ContactKinematics&, double, double, double, Vec3*, double& dissipated) {
+    dissipated = 0;
+    return {};
+  }
   static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
 };
 
@@ -23,13 +26,17 @@ struct NoRolling {
 // A sphere rolling on a flat wall decelerates at (5/7) mu_r g.  The torque
 // does not vanish at rest, so a resting contact chatters at the step scale
 // (the known defect of model A; use EPSD for static beds).
+// Dissipated over the step: -M_r.omega_r dt.
 struct CdtRolling {
   static constexpr const char* kName = "cdt";
   static constexpr bool kHasHistory = false;
-  static Vec3 moment(const PairCoeffs& c, const ContactKinematics& k, double f_n, double, double, Vec3*) {
+  static Vec3 moment(const PairCoeffs& c, const ContactKinematics& k, double f_n, double, double dt, Vec3*,
+                     double& dissipated) {
     Vec3 w = k.w_rel - dot(k.w_rel, k.n) * k.n;
     const double w2 = norm2(w);
+    dissipated = 0;
     if (w2 == 0.0 || f_n <= 0.0) return {};
+    dissipated = c.mu_roll * k.r_eff * f_n * std::sqrt(w2) * dt;
     return (-c.mu_roll * k.r_eff * f_n / std::sqrt(w2)) * w;
   }
   static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
@@ -42,13 +49,17 @@ struct CdtRolling {
 //   M_r  = M_k + M_d
 // I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1 (Ai et al. eq. 14).
 // A sphere on an incline stays at rest for tan(theta) < mu_r and rolls above.
+// Dissipated over the step (as for the tangential spring, U_r = |M_k|^2 / (2 k_r)):
+//   elastic   c_r |omega_r|^2 dt                   the dashpot
+//   plastic   -M_r.omega_r dt - (U_r' - U_r)       work in not kept by the capped spring
 struct EpsdRolling {
   static constexpr const char* kName = "epsd";
   static constexpr bool kHasHistory = true;
   static Vec3 moment(const PairCoeffs& c, const ContactKinematics& k, double f_n, double s_n, double dt,
-                     Vec3* m_k) {
+                     Vec3* m_k, double& dissipated) {
     Vec3& mk = *m_k;
     rotate_into_tangent_plane(mk, k.n);
+    const double mk2_old = norm2(mk);
     const Vec3 w = k.w_rel - dot(k.w_rel, k.n) * k.n;
     const double kr = 2.25 * s_n * c.mu_roll * c.mu_roll * k.r_eff * k.r_eff;
     mk -= (kr * dt) * w;
@@ -56,9 +67,11 @@ struct EpsdRolling {
     const double mk2 = norm2(mk);
     if (mk2 >= m_max * m_max) {  // fully mobilised: plastic, no dashpot
       if (mk2 > 0.0) mk *= m_max / std::sqrt(mk2);
+      dissipated = -dot(mk, w) * dt - (kr > 0.0 ? 0.5 * (norm2(mk) - mk2_old) / kr : 0.0);
       return mk;
     }
     const double cr = c.rolling_damping * 2.0 * std::sqrt(k.i_eff * kr);
+    dissipated = cr * norm2(w) * dt;
     return mk - cr * w;
   }
   static double energy(const PairCoeffs& c, double s_n, double r_eff, const Vec3* m_k) {

@@ -23,13 +23,22 @@ namespace augur::dem {
 // xi = -(F_t + c_t v_t)/S_t (LAMMPS form) stores a reversed spring whenever
 // the dashpot alone exceeds the limit (first touch), which then pushes the
 // contact along its slip direction as S_t grows with the overlap.
+// Energy dissipated over the step (`dissipated`, J; dem/model.hpp EnergyLedger):
+//   sticking  c_t v_t.v_t' dt                       the dashpot (the spring's energy change is stored, U_t)
+//   sliding   -F_t.v_t' dt - (U_t' - U_t)           work in not kept by the capped spring: mu F_el x slip
+// with U_t = 1/2 S_t |xi|^2 (the rotation keeps |xi|) and v_t' = v_t + kick F_t
+// the sliding velocity at the end of the step through this contact's own half
+// kick (kick = dt/2 x the contact point's mobility, 3.5 / m* for solid
+// spheres): the velocity the step's work is done at.  Not counted: the change
+// of U_t with S_t at fixed xi (S_t grows with the overlap), which no force's work balances.
 struct MindlinTangential {
   static constexpr const char* kName = "mindlin";
   static constexpr bool kHasHistory = true;
 
   static Vec3 force(const PairCoeffs& c, double s_t, double c_t, double f_n_elastic, const Vec3& n,
-                    const Vec3& v_t, double dt, Vec3& xi) {
+                    const Vec3& v_t, double dt, double kick, Vec3& xi, double& dissipated) {
     rotate_into_tangent_plane(xi, n);
+    const double xi2_old = norm2(xi);
     xi += dt * v_t;
     Vec3 f_t = -s_t * xi - c_t * v_t;
     const double limit = c.mu * (f_n_elastic > 0.0 ? f_n_elastic : 0.0);
@@ -39,6 +48,9 @@ struct MindlinTangential {
     f_t *= slip ? limit / std::sqrt(ft2 > 0.0 ? ft2 : 1.0) : 1.0;
     const Vec3 reset = (s_t > 0.0 ? -1.0 / (s_t > 0.0 ? s_t : 1.0) : 0.0) * f_t;
     xi = {slip ? reset.x : xi.x, slip ? reset.y : xi.y, slip ? reset.z : xi.z};
+    const Vec3 v_end = v_t + kick * f_t;
+    const double d_slip = -dot(f_t, v_end) * dt - 0.5 * s_t * (norm2(xi) - xi2_old);
+    dissipated = slip ? d_slip : c_t * dot(v_t, v_end) * dt;
     return f_t;
   }
   static double energy(double s_t, const Vec3& xi) { return 0.5 * s_t * norm2(xi); }
@@ -48,7 +60,9 @@ struct MindlinTangential {
 struct NoTangential {
   static constexpr const char* kName = "none";
   static constexpr bool kHasHistory = false;
-  static Vec3 force(const PairCoeffs&, double, double, double, const Vec3&, const Vec3&, double, Vec3&) {
+  static Vec3 force(const PairCoeffs&, double, double, double, const Vec3&, const Vec3&, double, double, Vec3&,
+                    double& dissipated) {
+    dissipated = 0;
     return {};
   }
   static double energy(double, const Vec3&) { return 0.0; }
