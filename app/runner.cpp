@@ -13,6 +13,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <variant>
 
 #include "app/checkpoint.hpp"
 #include "dem/simulation.hpp"
@@ -53,6 +54,22 @@ std::string clock_text(double s) {
 
 // --- the run ------------------------------------------------------------------
 
+// The particles' energy ledger (dem/model.hpp EnergyLedger), integrals since the start.
+constexpr const char* kEnergyColumns[] = {"dissipated_J",
+                                          "dissipated_pair_normal_J",
+                                          "dissipated_pair_tangential_J",
+                                          "dissipated_pair_rolling_J",
+                                          "dissipated_wall_normal_J",
+                                          "dissipated_wall_tangential_J",
+                                          "dissipated_wall_rolling_J",
+                                          "particle_energy_inserted_J",
+                                          "particle_energy_discharged_J",
+                                          "particle_energy_lost_J"};
+std::vector<double> energy_values(const dem::EnergyLedger& E) {
+  return {E.dissipated_J(),      E.pair_normal_J, E.pair_tangential_J, E.pair_rolling_J, E.wall_normal_J,
+          E.wall_tangential_J,   E.wall_rolling_J, E.inserted_J,        E.discharged_J,   E.lost_J};
+}
+
 // Time-series columns: fixed ones, then per outlet and per wall.
 std::vector<io::Column> series_columns(const Scenario& sc) {
   const dem::Model& m = sc.model;
@@ -70,6 +87,7 @@ std::vector<io::Column> series_columns(const Scenario& sc) {
                                {"mass_inserted_kg", "kg"},
                                {"mass_discharged_kg", "kg"},
                                {"mass_lost_kg", "kg"}};
+  for (const char* name : kEnergyColumns) c.push_back({name, "J"});
   for (const auto& o : m.outlets) {
     c.push_back({"outlet." + o.name + ".discharged_kg", "kg"});
     c.push_back({"outlet." + o.name + ".mass_flow_kg_s", "kg/s"});
@@ -89,13 +107,18 @@ std::vector<io::Column> series_columns(const Scenario& sc) {
                                                   {"electrical_power_W", "W"},
                                                   {"electrical_energy_J", "J"},
                                                   {"motor_loss_J", "J"},
-                                                  {"drive_tripped", "1"}})
+                                                  {"drive_tripped", "1"},
+                                                  {"train_kinetic_J", "J"},
+                                                  {"coupling_elastic_J", "J"},
+                                                  {"coupling_loss_J", "J"},
+                                                  {"coupling_lag_J", "J"}})
       c.push_back(col);
   }
   const char* xyz[3] = {"x", "y", "z"};
   for (const auto& w : m.walls) {
     for (int d = 0; d < 3; ++d) c.push_back({"wall." + w.name + ".force_" + xyz[d] + "_N", "N"});
     for (int d = 0; d < 3; ++d) c.push_back({"wall." + w.name + ".torque_" + xyz[d] + "_Nm", "N m"});
+    c.push_back({"wall." + w.name + ".work_J", "J"});
   }
   return c;
 }
@@ -236,6 +259,7 @@ class Runner {
                              L.inserted_kg,
                              L.discharged_kg,
                              L.lost_kg};
+    for (double x : energy_values(s.energy)) v.push_back(x);
     const double dt_row = s.time_s - last_row_time_s_;
     for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k) {
       v.push_back(L.outlet_kg[k]);
@@ -260,11 +284,16 @@ class Runner {
       v.push_back(electrical_J_);
       v.push_back(motor_loss_J_);
       v.push_back(drive_out_.tripped ? 1.0 : 0.0);
+      v.push_back(en.kinetic_J);
+      v.push_back(en.coupling_elastic_J);
+      v.push_back(en.coupling_damping_loss_J + en.clutch_slip_loss_J);
+      v.push_back(coupling_->coupling_lag_J());
     }
     for (std::size_t w = 0; w < sc_.model.walls.size(); ++w) {
       const dem::WallLoad load = w < r.wall_loads.size() ? r.wall_loads[w] : dem::WallLoad{};
       for (int d = 0; d < 3; ++d) v.push_back(load.force_N[d]);
       for (int d = 0; d < 3; ++d) v.push_back(load.torque_Nm[d]);
+      v.push_back(s.energy.wall_work_J[w]);
     }
     last_row_time_s_ = s.time_s;
     out_->append_row(v);
@@ -359,6 +388,7 @@ class Runner {
             {"outlets", outlets},
             {"walls_final", walls},
             {"machine", machine_summary()},
+            {"energy_balance", energy_balance()},
             {"state_hash", std::string(hash)}});
     if (backlog > 0.05 * std::max(L.inserted_kg, 1e-30))
       std::fprintf(stderr, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n", backlog);
@@ -405,6 +435,71 @@ class Runner {
     o.emplace_back("drive_tripped", drive_out_.tripped);
     o.emplace_back("limiter_broken", train_->limiter_broken());
     return o;
+  }
+
+  // Energy balance from the first series row (the start) to now, each term the
+  // change of its series column (so a resumed run gives the same figures):
+  // in = electrical energy (or the speed source's work) + work of prescribed
+  // moving walls + energy of inserted particles; out = every sink.
+  io::JsonValue energy_balance() {
+    out_->flush();
+    const io::SeriesTable t = io::read_series_csv(dir_ / "series.csv");
+    if (t.rows.empty()) return nullptr;
+    auto start = [&](const std::string& name) {
+      const std::size_t i = t.column(name);
+      return i < t.rows.front().size() ? t.rows.front()[i] : 0.0;
+    };
+    const dem::Energies e = sim_->energies();
+    const dem::EnergyLedger& E = sim_->state().energy;
+    io::JsonValue::Object in, out;
+    double sum_in = 0, sum_out = 0;
+    auto term = [](io::JsonValue::Object& o, double& sum, const std::string& key, double v) {
+      o.emplace_back(key, v);
+      sum += v;
+    };
+    if (coupling_) {
+      const machine::ShaftTrainEnergy en = train_->energy();
+      if (sc_.machine->drive == "speed") {
+        term(in, sum_in, "drive_work_J", en.motor_work_J - start("motor_work_J"));
+      } else {
+        term(in, sum_in, "electrical_J", electrical_J_ - start("electrical_energy_J"));
+        term(out, sum_out, "motor_loss_J", motor_loss_J_ - start("motor_loss_J"));
+        if (const auto* dc = std::get_if<machine::DcMotor>(&sc_.machine->motor.motor))  // armature inductance, 0 at the start
+          term(out, sum_out, "motor_magnetic_J", 0.5 * dc->L_armature_H * drive_state_.dc.current_A * drive_state_.dc.current_A);
+      }
+      term(out, sum_out, "gear_loss_J", en.gear_loss_J - start("gear_loss_J"));
+      term(out, sum_out, "bearing_loss_J", en.bearing_loss_J - start("bearing_loss_J"));
+      term(out, sum_out, "coupling_loss_J", en.coupling_damping_loss_J + en.clutch_slip_loss_J - start("coupling_loss_J"));
+      term(out, sum_out, "coupling_lag_J", coupling_->coupling_lag_J() - start("coupling_lag_J"));
+      term(out, sum_out, "drive_train_kinetic_change_J", en.kinetic_J - start("train_kinetic_J"));
+      term(out, sum_out, "coupling_spring_change_J", en.coupling_elastic_J - start("coupling_elastic_J"));
+    }
+    double walls = 0;  // prescribed moving walls; the coupled wall's work is the drive train's
+    for (std::size_t w = 0; w < sc_.model.walls.size(); ++w)
+      if (!coupling_ || w != coupling_->params().wall)
+        walls += E.wall_work_J[w] - start("wall." + sc_.model.walls[w].name + ".work_J");
+    term(in, sum_in, "moving_walls_J", walls);
+    term(in, sum_in, "inserted_particles_J", E.inserted_J - start("particle_energy_inserted_J"));
+    term(out, sum_out, "contact_normal_damping_J",
+         E.pair_normal_J + E.wall_normal_J - start("dissipated_pair_normal_J") - start("dissipated_wall_normal_J"));
+    term(out, sum_out, "contact_tangential_J",
+         E.pair_tangential_J + E.wall_tangential_J - start("dissipated_pair_tangential_J") - start("dissipated_wall_tangential_J"));
+    term(out, sum_out, "contact_rolling_J",
+         E.pair_rolling_J + E.wall_rolling_J - start("dissipated_pair_rolling_J") - start("dissipated_wall_rolling_J"));
+    term(out, sum_out, "particle_kinetic_change_J",
+         e.kinetic_translational_J + e.kinetic_rotational_J - start("kinetic_energy_J") - start("rotational_energy_J"));
+    term(out, sum_out, "particle_potential_change_J", e.gravitational_J - start("potential_energy_J"));
+    term(out, sum_out, "particle_elastic_change_J", e.elastic_J - start("elastic_energy_J"));
+    term(out, sum_out, "discharged_particles_J", E.discharged_J - start("particle_energy_discharged_J"));
+    term(out, sum_out, "lost_particles_J", E.lost_J - start("particle_energy_lost_J"));
+    const double residual = sum_in - sum_out, scale = std::max(std::fabs(sum_in), std::fabs(sum_out));
+    return io::JsonValue::Object{{"window_s", io::JsonValue::Array{start("time_s"), sim_->state().time_s}},
+                                 {"in_J", in},
+                                 {"out_J", out},
+                                 {"total_in_J", sum_in},
+                                 {"total_out_J", sum_out},
+                                 {"residual_J", residual},
+                                 {"relative_residual", scale > 0 ? residual / scale : 0.0}};
   }
 
   void make_machine() {

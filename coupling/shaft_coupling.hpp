@@ -60,6 +60,12 @@ class ShaftCoupling {
   double motor_torque_Nm() const { return last_motor_Nm_; }
   // work the particles did on the screw so far, from the DEM side (J)
   double dem_work_on_screw_J() const { return dem_work_J_; }
+  // Energy the staggered exchange lost (> 0) or made (< 0) so far (J): what the
+  // drive train delivered, -integral T_load omega_s at Bullet's own speed, less
+  // what the particles received, -integral T omega at the wall speed of each
+  // interval (dem_work_on_screw_J).  It includes the work of the interval in
+  // progress, not yet handed to Bullet.
+  double coupling_lag_J() const { return dem_work_J_ - train_.energy().load_work_J; }
   const ShaftCouplingParams& params() const { return p_; }
 
   // The coupling's own evolving numbers (checkpoints; the drive train saves its own).

@@ -32,6 +32,7 @@ inline void wall_contact(const Model& model, State& st, std::size_t i, const Vec
   k.v_rel = P.v[i] - cross(arm * P.omega[i], k.n) - ws.velocity_at(touch.point);
   k.w_rel = P.omega[i] - ws.w_WB;
   k.m_eff = P.mass[i];
+  k.inv_m_eff = P.inv_mass[i];
   k.r_eff = R;
   if constexpr (Law::kNeedsInertia) k.i_eff = 1.4 * P.mass[i] * R * R;
   ContactHistory h;
@@ -192,7 +193,10 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     const Vec3 wi{bt.wix[c], bt.wiy[c], bt.wiz[c]}, wj{bt.wjx[c], bt.wjy[c], bt.wjz[c]};
     kin.v_rel = Vec3{bt.vx[c], bt.vy[c], bt.vz[c]} - cross(ai * wi + aj * wj, kin.n);
     kin.w_rel = wi - wj;
-    kin.m_eff = mi * mj / (mi + mj);
+    // m* = m_i m_j / (m_i + m_j) and 1 / m* from one division
+    const double mm = mi * mj, ms = mi + mj, q = 1.0 / (mm * ms);
+    kin.m_eff = mm * mm * q;
+    kin.inv_m_eff = ms * ms * q;
     kin.r_eff = ri * rj / rsum;
     if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
     ContactHistory h;
@@ -256,7 +260,7 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
     const std::size_t side_lo = static_cast<std::size_t>(th.lo);
     std::int64_t pair_contacts = 0;
     double max_overlap_ratio = 0;
-    double d_n = 0, d_t = 0, d_r = 0;  // dissipated in pair contacts, summed in pair order
+    double d_n = 0, d_t = 0, d_r = 0;  // dissipated in pair contacts, summed in a fixed order
     PairBatch batch;
     int nb = 0;  // pairs in the batch (a local: the stores into the batch cannot alias it)
     // the batch's contacts: evaluated, then added to both particles, history stored back
@@ -279,10 +283,24 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
         if constexpr (Law::kTangentialHistory) hist_xi[batch.k[c]] = batch.xi[c];
         if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
         max_overlap_ratio = std::max(max_overlap_ratio, batch.ratio[c]);
-        d_n += batch.d_n[c];
-        d_t += batch.d_t[c];
-        d_r += batch.d_r[c];
       }
+      // the batch's dissipation in four lanes (one vector add per four contacts), lanes then summed in order
+      double ln[4] = {}, lt[4] = {}, lr[4] = {};
+      int c = 0;
+      for (; c + 4 <= batch.n; c += 4)
+        for (int l = 0; l < 4; ++l) {
+          ln[l] += batch.d_n[c + l];
+          lt[l] += batch.d_t[c + l];
+          lr[l] += batch.d_r[c + l];
+        }
+      for (int l = 0; c < batch.n; ++c, ++l) {
+        ln[l] += batch.d_n[c];
+        lt[l] += batch.d_t[c];
+        lr[l] += batch.d_r[c];
+      }
+      d_n += (ln[0] + ln[1]) + (ln[2] + ln[3]);
+      d_t += (lt[0] + lt[1]) + (lt[2] + lt[3]);
+      d_r += (lr[0] + lr[1]) + (lr[2] + lr[3]);
       pair_contacts += batch.n;
       batch.n = 0;
     };

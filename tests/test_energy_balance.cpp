@@ -43,13 +43,14 @@ Simulation sphere_on_plane(const Interaction& in, const std::string& rolling, do
 
 }  // namespace
 
-// Head-on Hertz impact, e = 0.5, gravity off: the tally equals the kinetic
-// energy lost, 1/2 m (v0^2 - v1^2) summed over both spheres, within 1e-3.
-// With the dashpot power taken at the end of the step (the contact's own
-// half kick) the tally is the velocity-Verlet step's own dissipation; what is
-// left is the O(dt) integration error of the elastic force over a damped
-// contact (measured 2.5e-3 at 50 steps per contact, 4e-4 at 250: first order),
-// so 250 steps per contact keep it below the bound.
+// Head-on impact (Hertz and Hooke), e = 0.5, gravity off: the tally equals the
+// kinetic energy lost, 1/2 m (v0^2 - v1^2) summed over both spheres, within
+// 1e-3.  With the dashpot power taken at the end of the step (the contact's
+// own half kick) the tally is the velocity-Verlet step's own dissipation;
+// what is left is the integration error of the elastic force over a damped
+// contact, first order in dt (without the half-kick correction the tally
+// would be off by ~1/steps per contact).  50 steps per contact, a coarse DEM
+// step, to show the bound holds there.
 TEST(Dissipation, HeadOnImpactEqualsKineticEnergyLost) {
   for (const char* normal : {"hertz", "hooke"}) {
     PairSetup p;
@@ -63,7 +64,7 @@ TEST(Dissipation, HeadOnImpactEqualsKineticEnergyLost) {
     const double R = 0.01, mass = sphere_mass(2500, R), v0 = 1.0;
     const HertzImpact h = hertz_impact(m.materials.pair(0, 0).E_star, R / 2, mass / 2, 2 * v0);
     const double t_c = std::string(normal) == "hertz" ? h.t_c : std::numbers::pi * std::sqrt(mass / 2 / 2e5);
-    m.dt_s = t_c / 250;
+    m.dt_s = t_c / 50;
     m.gravity_m_s2 = {0, 0, 0};
     m.max_radius_m = R;
     m.domain.lo = {-1, -1, -1};
@@ -79,6 +80,7 @@ TEST(Dissipation, HeadOnImpactEqualsKineticEnergyLost) {
     EXPECT_GT(lost, 0.5 * ke0) << "e = 0.5 dissipates 3/4 of the energy";
     EXPECT_NEAR(E.dissipated_J(), lost, 1e-3 * lost) << normal;
     EXPECT_NEAR(E.pair_normal_J, E.dissipated_J(), 1e-12 * lost) << "head-on: normal damping only";
+    std::printf("head-on %s: dissipated / KE lost - 1 = %.2e\n", normal, E.dissipated_J() / lost - 1);
   }
 }
 
@@ -113,6 +115,8 @@ TEST(Dissipation, SphereSlidingToRestOnPlane) {
   EXPECT_NEAR(E.wall_tangential_J, mu * mass * g * slip, 0.01 * ke0);
   EXPECT_NEAR(E.dissipated_J(), ke0, 1e-3 * ke0);
   EXPECT_NEAR(e.total() + E.dissipated_J(), e0, 1e-3 * ke0) << "energy balance";
+  std::printf("sliding: dissipated / KE0 - 1 = %.2e, slip work / (mu m g slip) - 1 = %.2e\n", E.dissipated_J() / ke0 - 1,
+              E.wall_tangential_J / (mu * mass * g * slip) - 1);
 }
 
 // A sphere rolling without slip on a plane against CDT rolling resistance
@@ -137,6 +141,8 @@ TEST(Dissipation, RollingResistanceStopsARollingSphere) {
   EXPECT_NEAR(E.wall_rolling_J, mu_r * mass * g * x, 0.01 * lost);
   EXPECT_NEAR(E.dissipated_J(), lost, 0.01 * lost);
   EXPECT_GT(E.wall_rolling_J, 0.9 * E.dissipated_J()) << "rolling without slip: the rolling moment dissipates";
+  std::printf("rolling: rolling dissipation / (mu_r m g x) - 1 = %.2e, dissipated / KE lost - 1 = %.2e\n",
+              E.wall_rolling_J / (mu_r * mass * g * x) - 1, E.dissipated_J() / lost - 1);
 }
 
 // A bed poured into a closed box settles: the particles' mechanical energy
@@ -183,5 +189,73 @@ TEST(Dissipation, SettlingBedBalances) {
     const double residual = e0 - e.total() - E.dissipated_J();
     EXPECT_LT(std::fabs(residual), 0.01 * E.dissipated_J()) << rolling << ": dissipated " << E.dissipated_J()
                                                            << " residual " << residual;
+    std::printf("settling bed (rolling %s): residual / dissipated = %.2e\n", rolling, residual / E.dissipated_J());
   }
+}
+
+// ---------------------------------------------------------------------------
+// The full balance of a motor-driven run, through the CLI-level runner: the
+// demo drum (400 beads poured at t = 0, settling while the drum starts) turned
+// by a small induction motor (equivalent circuit, ~0.1 J drawn) started
+// direct-on-line from rest through the Bullet train (gearbox 50:1 with
+// losses, compliant coupling, bearing friction).  summary.json's
+// energy_balance: electrical energy in = motor losses + gear + bearing +
+// coupling + coupling lag + drive-train kinetic energy + coupling spring +
+// contact dissipation + the particles' kinetic, potential and elastic change,
+// within 1 % (measured 1e-5: the motor's losses and the train's integrals
+// share their steps; the DEM terms, ~5 % of the input, carry the DEM
+// integrator's O(dt) error below).  The DEM side alone, work of the drum on
+// the particles = their energy change + dissipation, within 4 % of the
+// dissipation: first order in dt (measured 2.2 % at this step, 1.0 % at half).
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+#include "app/runner.hpp"
+#include "app/scenario.hpp"
+#include "io/run_output.hpp"
+
+TEST(EnergyBalance, InductionMotorDrivenDrumClosesWithinOnePercent) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/drum.yaml";
+  const std::vector<std::string> sets = {
+      "time.end_s=0.4", "fill[0].count=400", "output.snapshot_interval_s=0", "output.series_interval_s=0.002",
+      "machine.drive={type: induction, start_s: 0.0, circuit: {poles: 4, frequency_Hz: 50, voltage_V: 10, Rs_ohm: 20, "
+      "Rr_ohm: 20, Lls_H: 0.05, Llr_H: 0.05, Lm_H: 1, rotor_inertia_kg_m2: 2.0e-6}, starter: {type: direct, start_s: 0.0}}"};
+  const augur::app::Scenario sc = augur::app::load_scenario(file, sets);
+  const auto dir = std::filesystem::temp_directory_path() / ("augur_test_energy_" + std::to_string(::getpid()));
+  augur::app::RunOptions opt;
+  opt.progress = false;
+  opt.threads = 1;
+  opt.out_dir = dir.string();
+  ASSERT_EQ(augur::app::run_scenario(sc, opt), 0);
+  const YAML::Node b = YAML::LoadFile((dir / "summary.json").string())["energy_balance"];
+  const YAML::Node shaft = YAML::LoadFile((dir / "summary.json").string())["machine"];
+  const augur::io::SeriesTable t = augur::io::read_series_csv(dir / "series.csv");
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(b.IsMap());
+  const double in = b["total_in_J"].as<double>(), residual = b["residual_J"].as<double>();
+  const YAML::Node out = b["out_J"];
+  const double dem = out["contact_normal_damping_J"].as<double>() + out["contact_tangential_J"].as<double>() +
+                     out["contact_rolling_J"].as<double>();
+  EXPECT_NEAR(shaft["shaft_speed_rpm"].as<double>(), 30, 0.5) << "the motor has started the drum";
+  EXPECT_GT(out["drive_train_kinetic_change_J"].as<double>(), 0.1 * in);
+  EXPECT_GT(out["motor_loss_J"].as<double>(), 0.1 * in);
+  EXPECT_GT(dem, 0.02 * in) << "the contacts take a part the bound resolves";
+  EXPECT_LT(std::fabs(residual), 0.01 * in) << "in " << in << " residual " << residual;
+  EXPECT_NEAR(b["relative_residual"].as<double>(), residual / in, 1e-12);
+  // the DEM side alone, from the series
+  auto change = [&](const char* name) {
+    const std::size_t i = t.column(name);
+    EXPECT_LT(i, t.names.size()) << name;
+    return i < t.names.size() ? t.rows.back()[i] - t.rows.front()[i] : 0.0;
+  };
+  const double work_in = -change("dem_work_on_shaft_J");
+  const double dE = change("kinetic_energy_J") + change("rotational_energy_J") + change("potential_energy_J") +
+                    change("elastic_energy_J");
+  const double D = change("dissipated_J");
+  EXPECT_NEAR(D, dem, 1e-12 * D);
+  EXPECT_NEAR(work_in, change("wall.drum.work_J"), 0.01 * std::fabs(work_in)) << "coupling and DEM count the same work";
+  EXPECT_LT(std::fabs(work_in - dE - D), 0.04 * D) << "work in " << work_in << " dE " << dE << " dissipated " << D;
+  std::printf("energy balance: in %.6g J, residual %.3g (%.2e); DEM side residual %.3g of dissipation %.4g J\n", in,
+              residual, residual / in, (work_in - dE - D) / D, D);
 }

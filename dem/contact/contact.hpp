@@ -16,6 +16,7 @@ struct ContactKinematics {
   Vec3 v_rel;         // contact-point velocity of i minus the other body's (m/s)
   Vec3 w_rel;         // omega_i - omega_other (rad/s)
   double m_eff = 0;   // effective mass m* = m_i m_j / (m_i + m_j), or m_i against a wall (kg)
+  double inv_m_eff = 0;  // 1 / m* (1/kg)
   double r_eff = 0;   // effective radius R* = R_i R_j / (R_i + R_j), or R_i against a wall (m)
   double i_eff = 0;   // effective rotational inertia about the contact point (kg m^2), EPSD only
 };

@@ -38,7 +38,7 @@ struct ContactLaw {
     if constexpr (kTangentialHistory) {
       // every registered dashpot has c ~ sqrt(S m*), so c_t = c_n sqrt(S_t/S_n), a constant of the pair
       const double c_t = c_n * Normal::tangential_damping_ratio(c);
-      const double kick = 0.5 * dt * 3.5 / k.m_eff;  // solid spheres: contact-point mobility 1/m + R^2/I = 3.5/m
+      const double kick = (1.75 * dt) * k.inv_m_eff;  // solid spheres: contact-point mobility 1/m + R^2/I = 3.5/m
       const double xi2 = norm2(*h.xi);  // the rotation into the tangent plane keeps |xi|
       f_t = Tangential::force(c, no.s_t, c_t, no.f_el, k.n, v_t, dt, kick, *h.xi, d_t);  // Coulomb limit on the elastic force
       // the spring's energy 1/2 S_t xi^2 also changes with S_t(delta) at fixed xi, without any
@@ -51,7 +51,7 @@ struct ContactLaw {
     // (its limit mu_r R* F_n, like the Coulomb limit, on the elastic normal force)
     if constexpr (!std::is_same_v<Rolling, NoRolling>) m_roll = Rolling::moment(c, k, no.f_el, no.s_n, dt, h.m_roll, d_r);
     // dashpot power c_n v_n^2, v_n advanced to the end of the step by this contact's half kick
-    const double d_n = c_n * v_n * (v_n + (0.5 * dt / k.m_eff) * f_n) * dt;
+    const double d_n = c_n * v_n * (v_n + (0.5 * dt) * k.inv_m_eff * f_n) * dt;
     return {f_n * k.n + f_t, f_t, m_roll, f_n, d_n, d_t, d_r};
   }
 
