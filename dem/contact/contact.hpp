@@ -13,6 +13,7 @@ namespace augur::dem {
 struct ContactKinematics {
   Vec3 n;             // unit normal, other body -> i
   double delta = 0;   // overlap (m), > 0 in contact
+  double inv_delta = 0;  // 1 / delta (1/m)
   Vec3 v_rel;         // contact-point velocity of i minus the other body's (m/s)
   Vec3 w_rel;         // omega_i - omega_other (rad/s)
   double m_eff = 0;   // effective mass m* = m_i m_j / (m_i + m_j), or m_i against a wall (kg)

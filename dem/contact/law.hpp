@@ -43,7 +43,7 @@ struct ContactLaw {
       f_t = Tangential::force(c, no.s_t, c_t, no.f_el, k.n, v_t, dt, kick, *h.xi, d_t);  // Coulomb limit on the elastic force
       // the spring's energy 1/2 S_t xi^2 also changes with S_t(delta) at fixed xi, without any
       // force's work (Mindlin with an overlap-dependent S_t): counted against the dissipation
-      d_t += 0.5 * xi2 * Normal::tangential_stiffness_rate(no, k.delta) * v_n * dt;
+      d_t += 0.5 * xi2 * Normal::tangential_stiffness_rate(no, k.inv_delta) * v_n * dt;
     }
     // rolling resistance
     Vec3 m_roll;

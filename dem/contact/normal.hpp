@@ -32,7 +32,7 @@ struct HertzNormal {
   // sqrt(S_t / S_n) = sqrt(4 G* / E*), precomputed
   static double tangential_damping_ratio(const PairCoeffs& c) { return c.damping_ratio_t_hertz; }
   // dS_t / d delta = S_t / (2 delta): the tangential spring's energy change with the overlap
-  static double tangential_stiffness_rate(const NormalOut& no, double delta) { return 0.5 * no.s_t / delta; }
+  static double tangential_stiffness_rate(const NormalOut& no, double inv_delta) { return 0.5 * no.s_t * inv_delta; }
   static double energy(const PairCoeffs& c, double r_eff, double delta) {
     return (8.0 / 15.0) * c.E_star * std::sqrt(r_eff) * delta * delta * std::sqrt(delta);
   }
