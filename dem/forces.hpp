@@ -29,7 +29,7 @@ inline void wall_contact(const Model& model, State& st, std::size_t i, const Vec
   ContactKinematics k;
   k.n = touch.n;
   k.delta = delta;
-  k.inv_delta = 1.0 / delta;
+  k.inv_delta = delta > 0.0 ? 1.0 / delta : 0.0;
   k.v_rel = P.v[i] - cross(arm * P.omega[i], k.n) - ws.velocity_at(touch.point);
   k.w_rel = P.omega[i] - ws.w_WB;
   k.m_eff = P.mass[i];
@@ -194,11 +194,13 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     const Vec3 wi{bt.wix[c], bt.wiy[c], bt.wiz[c]}, wj{bt.wjx[c], bt.wjy[c], bt.wjz[c]};
     kin.v_rel = Vec3{bt.vx[c], bt.vy[c], bt.vz[c]} - cross(ai * wi + aj * wj, kin.n);
     kin.w_rel = wi - wj;
-    // m* = m_i m_j / (m_i + m_j), 1 / m* and 1 / delta from one division
-    const double mm = mi * mj, ms = mi + mj, q = 1.0 / (mm * ms * kin.delta), qd = q * kin.delta;
+    // m* = m_i m_j / (m_i + m_j), 1 / m* and 1 / delta from one division (delta rounds to 0
+    // at first touch far from the origin, r2 < rsum^2 but r = rsum: 1 / delta is then not used)
+    const double dq = kin.delta > 0.0 ? kin.delta : 1.0;
+    const double mm = mi * mj, ms = mi + mj, q = 1.0 / (mm * ms * dq), qd = q * dq;
     kin.m_eff = mm * mm * qd;
     kin.inv_m_eff = ms * ms * qd;
-    kin.inv_delta = mm * ms * q;
+    kin.inv_delta = kin.delta > 0.0 ? mm * ms * q : 0.0;
     kin.r_eff = ri * rj / rsum;
     if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
     ContactHistory h;
