@@ -13,9 +13,11 @@ namespace augur::dem {
 struct ContactKinematics {
   Vec3 n;             // unit normal, other body -> i
   double delta = 0;   // overlap (m), > 0 in contact
+  double inv_delta = 0;  // 1 / delta (1/m)
   Vec3 v_rel;         // contact-point velocity of i minus the other body's (m/s)
   Vec3 w_rel;         // omega_i - omega_other (rad/s)
   double m_eff = 0;   // effective mass m* = m_i m_j / (m_i + m_j), or m_i against a wall (kg)
+  double inv_m_eff = 0;  // 1 / m* (1/kg)
   double r_eff = 0;   // effective radius R* = R_i R_j / (R_i + R_j), or R_i against a wall (m)
   double i_eff = 0;   // effective rotational inertia about the contact point (kg m^2), EPSD only
 };
@@ -31,6 +33,8 @@ struct ContactForce {
   Vec3 f_t;      // its tangential part (N), for the torque r x F_t
   Vec3 m_roll;   // rolling-resistance moment on i (N m)
   double f_n = 0;  // normal force magnitude, >= 0 or negative in tension (N)
+  // energy dissipated over the step (J): normal dashpot, tangential, rolling (dem/model.hpp EnergyLedger)
+  double d_n = 0, d_t = 0, d_r = 0;
 };
 
 // Rotates a history vector into the tangent plane of n, keeping its magnitude
