@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "app/checkpoint.hpp"
+#include "app/transient.hpp"
 #include "dem/simulation.hpp"
 #include "io/run_output.hpp"
 
@@ -404,7 +405,27 @@ class Runner {
     o.emplace_back("mass_flow_kg_s", last_t > first_t ? (last_kg - first_kg) / (last_t - first_t) : 0.0);
     o.emplace_back("drive_tripped", drive_out_.tripped);
     o.emplace_back("limiter_broken", train_->limiter_broken());
+    o.emplace_back("transient", transient_json(transient_metrics(t, transient_inputs(t0))));
     return o;
+  }
+
+  // What the transient metrics need beyond the series: drive start, trip and limiter latches.
+  TransientInputs transient_inputs(double window_start_s) const {
+    const MachineSpec& ms = *sc_.machine;
+    TransientInputs in;
+    in.t_start_s = ms.start_s;
+    if (const auto* ind = std::get_if<machine::InductionDrive>(&ms.motor.motor); ind && ms.drive == "induction")
+      in.t_start_s = std::visit([](const auto& s) { return s.t_on_s; }, ind->starter);
+    in.window_start_s = window_start_s;
+    const machine::TorqueLimiter& lim = ms.train.limiter;
+    in.limiter_limit_Nm = lim.kind == machine::TorqueLimiterKind::none ? 0.0 : lim.limit_Nm;
+    in.limiter_is_shear_pin = lim.kind == machine::TorqueLimiterKind::shear_pin;
+    in.limiter_broken = train_->limiter_broken();
+    in.limiter_slip_rad = train_->limiter_slip_rad();
+    in.tripped = drive_state_.protection.tripped;
+    in.t_trip_s = drive_state_.protection.t_trip_s;
+    in.trip_reason = drive_state_.protection.reason;
+    return in;
   }
 
   void make_machine() {
