@@ -9,6 +9,7 @@
 
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#include "app/size.hpp"
 #include "bench/bench.hpp"
 #include "geometry/mesh_command.hpp"
 
@@ -26,6 +27,7 @@ commands:
   run SCENARIO.yaml   run a scenario (augur run --help)
   bench settle        settle benchmark, Augur vs LAMMPS side by side (augur bench settle --help)
   check SCENARIO.yaml validate a scenario and print the derived time step, without running
+  size SCENARIO.yaml  size the drive motor and gearbox of a conveyor (augur size --help)
   mesh                generate screws and housings, inspect mesh and CAD files (augur mesh --help)
   version             print the version
 
@@ -187,6 +189,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmd_run(args);
     if (cmd == "check") return cmd_check(args);
     if (cmd == "bench") return cmd_bench(args);
+    if (cmd == "size") return augur::app::size_command(args);
     if (cmd == "mesh") return augur::geometry::mesh_command(args);
     throw BadArgs{"unknown command '" + cmd + "' (see augur --help)"};
   } catch (const BadArgs& e) {
