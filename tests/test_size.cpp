@@ -14,6 +14,9 @@
 #include "app/scenario.hpp"
 #include "app/size.hpp"
 #include "machine/nameplate.hpp"
+#include "machine/induction_motor.hpp"
+
+#include <yaml-cpp/yaml.h>
 
 namespace {
 
@@ -210,6 +213,55 @@ TEST(SizeCommand, BadInputExitCodes) {
   EXPECT_EQ(rc(dol + " --catalogue " + (d / "none.csv").string()), 2);
   EXPECT_EQ(rc("scenarios/settle.yaml"), 2);  // no machine: section
   EXPECT_NE(slurp(d / "out.txt").find("machine: missing"), std::string::npos) << slurp(d / "out.txt");
+  fs::remove_all(d);
+}
+
+}  // namespace
+
+namespace {
+
+// The whole command on a shortened full conveyor: both runs, size.json, and the chosen motor's
+// DOL current peak equal to its fitted circuit's locked-rotor current (the first rows after
+// switch-on are at standstill; 2 %: the row is up to 2 ms in, the rotor turning).
+TEST(SizeCommand, ShortRunChoosesTheSmallestMotorAndReportsItsStart) {
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur", src = AUGUR_SOURCE_DIR;
+  const fs::path d = scratch() / "short";
+  const std::string cmd = "cd " + src + " && " + augur +
+                          " size scenarios/screw_startup_dol.yaml --quiet --set time.end_s=0.3 --set fill[0].mass_kg=0.5"
+                          " --set machine.drive.start_s=0.05 --out " + d.string() + " >" + (d.parent_path() / "short.txt").string() + " 2>&1";
+  const int s = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 0) << slurp(d.parent_path() / "short.txt");
+  const YAML::Node j = YAML::LoadFile((d / "size.json").string());
+  EXPECT_GT(j["requirement"]["mean_torque_Nm"].as<double>(), 0);
+  EXPECT_GT(j["requirement"]["breakaway_torque_Nm"].as<double>(), 0);
+  EXPECT_TRUE(j["hand_calculation"].IsNull());
+  EXPECT_DOUBLE_EQ(j["chosen"]["power_kW"].as<double>(), 0.37);  // a few W of load: the smallest
+  EXPECT_EQ(j["chosen"]["poles"].as<int>(), 4);
+  EXPECT_DOUBLE_EQ(j["chosen"]["gear_ratio"].as<double>(), 14);  // 1380 rpm to 96 rpm: 14.3 -> 14
+  const double t95 = j["startup"]["time_to_95pct_speed_s"].as<double>();
+  EXPECT_GT(t95, 0);
+  EXPECT_LT(t95, 0.2);
+  // the chosen motor's circuit, fitted as augur size fits it
+  const auto cat = augur::app::read_motor_catalogue(kCatalogue);
+  const CatalogueMotor* m = nullptr;
+  for (const auto& c : cat)
+    if (c.power_kW == 0.37 && c.poles == 4) m = &c;
+  ASSERT_NE(m, nullptr);
+  augur::machine::InductionNameplate np;
+  np.P_rated_W = 370;
+  np.V_line_V = 400;
+  np.f_Hz = 50;
+  np.poles = 4;
+  np.n_rated_rpm = m->rated_speed_rpm;
+  np.breakdown_torque_ratio = m->breakdown_torque_ratio;
+  np.locked_rotor_torque_ratio = m->locked_rotor_torque_ratio;
+  np.efficiency = m->efficiency;
+  np.power_factor = m->power_factor;
+  np.J_rotor_kg_m2 = m->rotor_inertia_kg_m2;
+  if (j["startup"]["locked_rotor_current_fitted"].as<bool>()) np.locked_rotor_current_ratio = m->locked_rotor_current_ratio;
+  const auto circuit = augur::machine::fit_induction_nameplate(np).circuit;
+  const double I_lr = augur::machine::induction_at_slip(circuit, augur::machine::rated_supply(circuit), 1.0).current_A;
+  EXPECT_NEAR(j["startup"]["peak_current_A"].as<double>(), I_lr, 0.02 * I_lr);
   fs::remove_all(d);
 }
 
