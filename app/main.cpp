@@ -25,6 +25,7 @@ usage: augur <command> [options]
 commands:
   run SCENARIO.yaml   run a scenario (augur run --help)
   bench settle        settle benchmark, Augur vs LAMMPS side by side (augur bench settle --help)
+  bench screw         moving-mesh benchmark, Augur vs LIGGGHTS side by side (augur bench screw --help)
   check SCENARIO.yaml validate a scenario and print the derived time step, without running
   mesh                generate screws and housings, inspect mesh and CAD files (augur mesh --help)
   version             print the version
@@ -65,6 +66,8 @@ const char* kBenchHelp = R"(usage: augur bench <case> [options]
 cases:
   settle   4096 spheres settling in a closed box, Augur and LAMMPS in the same invocation,
            plus scaling with particle count and the 2-thread speed-up (augur bench settle --help)
+  screw    a screw turning in a bed of 4000 spheres, Augur and LIGGGHTS in the same invocation;
+           --coupling SCENARIO adds the drive-train coupling overhead (augur bench screw --help)
 )";
 
 bool is_help(const std::string& a) { return a == "--help" || a == "-h" || a == "help"; }
@@ -162,6 +165,7 @@ int cmd_bench(const std::vector<std::string>& a) {
     return a.empty() ? kExitBadInput : kExitOk;
   }
   if (a[0] == "settle") return augur::bench::settle_command(std::vector<std::string>(a.begin() + 1, a.end()));
+  if (a[0] == "screw") return augur::bench::screw_command(std::vector<std::string>(a.begin() + 1, a.end()));
   throw BadArgs{"unknown benchmark '" + a[0] + "' (see augur bench --help)"};
 }
 

@@ -1,8 +1,11 @@
 // Benchmarks of Augur against the peer codes (`augur bench ...`).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "bench/screw_case.hpp"
 
 namespace augur::bench {
 
@@ -13,5 +16,21 @@ namespace augur::bench {
 // 2-thread speed-up.  args are the options after "settle".
 // Returns 0 on success, 2 for bad arguments, 1 on failure (e.g. lmp missing).
 int settle_command(const std::vector<std::string>& args);
+
+// `augur bench screw [options]`: the moving-mesh case (bench/screw_case.hpp)
+// in Augur and in LIGGGHTS in one invocation: particle-steps per second, the
+// ratio, and the mean torque on the screw and the material conveyed by both;
+// with --coupling SCENARIO also the coupling overhead.  Same return codes.
+int screw_command(const std::vector<std::string>& args);
+
+// The settle phase of the screw case (screw at rest): the start of both codes' runs.
+ScrewStart settle_screw_bed(const ScrewCase& c);
+
+// Times the scenario at `path` (with a machine section) shortened to end_s,
+// coupled and with its shaft wall prescribed, alternating, the fastest of
+// max(2, repeat) each; writes a table through `out`.  Returns 0, 1 (a run
+// failed) or 2 (not such a scenario).
+int coupling_overhead(const std::string& path, double end_s, int repeat,
+                      const std::function<void(const std::string&)>& out);
 
 }  // namespace augur::bench

@@ -26,24 +26,13 @@
 #include <vector>
 
 #include "bench/bench.hpp"
+#include "bench/common.hpp"
 #include "bench/settle_case.hpp"
 #include "dem/simulation.hpp"
 
 namespace augur::bench {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// CPU time of the whole process (all threads), s: on a busy machine the
-// 1-thread rates by CPU time are what the code costs, by wall time what it got
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 struct Options {
   std::int64_t steps = -1, dilute_steps = -1;  // -1: the case's
@@ -82,16 +71,6 @@ const char* kHelp =
     "  --keep DIR          write the LAMMPS input, data, log and dump into DIR and keep them\n"
     "  --out FILE.md       also write the tables as Markdown\n"
     "  --help              this text\n";
-
-bool parse_int(const std::string& s, std::int64_t& v) {
-  try {
-    std::size_t k = 0;
-    v = std::stoll(s, &k);
-    return k == s.size();
-  } catch (...) {
-    return false;
-  }
-}
 
 // returns 0 ok, 2 bad, -1 help
 int parse(const std::vector<std::string>& args, Options& o) {
@@ -235,12 +214,6 @@ struct LammpsResult {
   PhaseTimes t;
 };
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 // The LAMMPS input for the case.  The pair style gets the material numbers;
 // the traps of this build (shared/reference/peers.md, checked by two-particle runs):
 //   damping tsuji: input e' = 0.3666516 gives effective e = 0.5 (the EDEM form Augur uses);
@@ -292,16 +265,6 @@ void write_data(const std::string& path, const SettleCase& c, const Initial& ini
   f << "\nVelocities\n\n";
   for (std::size_t i = 0; i < ini.v.size(); ++i)
     f << i + 1 << " " << ini.v[i].x << " " << ini.v[i].y << " " << ini.v[i].z << " 0 0 0\n";
-}
-
-bool lmp_available(const std::string& lmp) {
-  if (lmp.find('/') != std::string::npos) return access(lmp.c_str(), X_OK) == 0;
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "");
-  std::string dir;
-  while (std::getline(ss, dir, ':'))
-    if (!dir.empty() && access((dir + "/" + lmp).c_str(), X_OK) == 0) return true;
-  return false;
 }
 
 LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& o) {
@@ -485,10 +448,6 @@ ScalingRow scaling_run(const SettleCase& base, const std::vector<Vec3>& bed, std
   return row;
 }
 
-// ---- output ----
-
-std::string mps(double rate) { return fmt("%.2f M", rate * 1e-6); }
-
 }  // namespace
 
 int settle_command(const std::vector<std::string>& args) {
@@ -506,7 +465,7 @@ int settle_command(const std::vector<std::string>& args) {
   if (o.steps > 0 && o.dilute_steps < 0) c.dilute_steps = c.steps / 4;
   c.dilute_steps = std::min(c.dilute_steps, c.steps);
   if (o.seed) c.seed = o.seed;
-  if (!o.skip_lammps && !lmp_available(o.lmp)) {
+  if (!o.skip_lammps && !program_available(o.lmp)) {
     std::fprintf(stderr, "augur bench settle: LAMMPS ('%s') not found; install it (Debian: apt-get install lammps), "
                          "give --lmp PATH, or run with --skip-lammps\n", o.lmp.c_str());
     return 1;

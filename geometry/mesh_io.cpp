@@ -44,6 +44,24 @@ void write_stl(const dem::TriMesh& m, const std::string& path, const std::string
   if (!f) throw GeometryError("writing '" + path + "' failed (disk full?)");
 }
 
+void write_stl_ascii(const dem::TriMesh& m, const std::string& path, const std::string& solid) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw GeometryError("cannot write '" + path + "': check that the folder exists and is writable");
+  std::fprintf(f, "solid %s\n", solid.c_str());
+  for (std::size_t t = 0; t < m.num_triangles(); ++t) {
+    const int k = static_cast<int>(t);
+    const Vec3 v[3] = {m.vertex(k, 0), m.vertex(k, 1), m.vertex(k, 2)};
+    Vec3 nn = cross(v[1] - v[0], v[2] - v[0]);
+    const double l = norm(nn);
+    if (l > 0) nn = (1 / l) * nn;
+    std::fprintf(f, "facet normal %.17g %.17g %.17g\nouter loop\n", nn.x, nn.y, nn.z);
+    for (const Vec3& p : v) std::fprintf(f, "vertex %.17g %.17g %.17g\n", p.x, p.y, p.z);
+    std::fprintf(f, "endloop\nendfacet\n");
+  }
+  std::fprintf(f, "endsolid %s\n", solid.c_str());
+  if (std::fclose(f) != 0) throw GeometryError("writing '" + path + "' failed (disk full?)");
+}
+
 void write_obj(const dem::TriMesh& m, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw GeometryError("cannot write '" + path + "': check that the folder exists and is writable");

@@ -18,6 +18,8 @@ struct GeometryError : std::runtime_error {
 };
 
 void write_stl(const dem::TriMesh& m, const std::string& path, const std::string& header = "augur");
+// ASCII STL (full double precision, %.17g): for readers without binary STL (LIGGGHTS)
+void write_stl_ascii(const dem::TriMesh& m, const std::string& path, const std::string& solid = "augur");
 void write_obj(const dem::TriMesh& m, const std::string& path);
 // by extension: .stl or .obj
 void write_mesh(const dem::TriMesh& m, const std::string& path);

@@ -1,0 +1,465 @@
+// `augur bench screw`: the moving-mesh case (bench/screw_case.hpp) in Augur
+// and in LIGGGHTS, side by side.
+//
+//   1. Augur settles the bed round the resting screw (untimed)
+//   2. Augur, 1 thread: the screw turns (prescribed rotation, ideal speed
+//      source) for `steps` steps from the settled state; timed
+//   3. LIGGGHTS from the very same positions and velocities, the same steps
+//      (fix move/mesh rotate); its "Loop time"
+//   4. physics cross-check: mean torque on the screw over the last window and
+//      the shift of the centre of mass along the axis (material conveyed)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/bench.hpp"
+#include "bench/common.hpp"
+#include "bench/screw_case.hpp"
+#include "dem/simulation.hpp"
+#include "geometry/mesh_io.hpp"
+
+namespace augur::bench {
+
+namespace {
+
+struct Options {
+  ScrewCase c;
+  int repeat = 1;                    // rounds; the fastest counts
+  bool skip_liggghts = false;
+  std::string liggghts = "liggghts";
+  std::string keep_dir, out;
+  std::string coupling_scenario;     // non-empty: also the coupling-overhead measurement
+  double coupling_end_s = 0.6;
+};
+
+const char* kHelp =
+    "usage: augur bench screw [options]\n"
+    "\n"
+    "A parametric screw (D = 60 mm, shaft 24 mm, pitch 60 mm, 0.234 m long, 4 mm triangles) turning\n"
+    "at 60 rpm in a closed box, half buried in 4000 settled spheres (d = 5 mm, rho = 1000 kg/m3,\n"
+    "E = 5 MPa, nu = 0.3, e = 0.5, mu = 0.5, Hertz-Mindlin), dt = 20 us, 12 500 steps (0.25 s), in Augur\n"
+    "(prescribed rotation of the mesh wall) and in LIGGGHTS (fix move/mesh rotate), from the same settled\n"
+    "state; particle-steps per second, their ratio, and the mean torque on the screw and the material\n"
+    "conveyed by both.  --coupling adds the coupling overhead of the conveyor scenario.\n"
+    "\n"
+    "options:\n"
+    "  --count N            particles (4000)\n"
+    "  --steps N            timed steps of the turning screw (12500); the torque is averaged over the last half\n"
+    "  --settle-steps N     steps of the untimed settle phase (10000)\n"
+    "  --rpm X              screw speed (60)\n"
+    "  --repeat R           rounds of both runs; the fastest counts (1)\n"
+    "  --seed S             random seed of the fill\n"
+    "  --skip-liggghts      Augur only\n"
+    "  --liggghts PATH      the LIGGGHTS binary (liggghts)\n"
+    "  --keep DIR           write the LIGGGHTS input, data, mesh and log into DIR and keep them\n"
+    "  --coupling FILE.yaml also time FILE (a scenario with a machine section) shortened to --coupling-end,\n"
+    "                       coupled to its drive train and with the same wall prescribed (motion: rotate)\n"
+    "  --coupling-end S     simulated time of the coupling runs (0.6 s)\n"
+    "  --out FILE.md        also write the tables as Markdown\n"
+    "  --help               this text\n";
+
+// returns 0 ok, 2 bad, -1 help
+int parse(const std::vector<std::string>& args, Options& o) {
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    auto value = [&](std::string& out) {
+      if (k + 1 >= args.size()) {
+        std::fprintf(stderr, "augur bench screw: %s needs a value\n", a.c_str());
+        return false;
+      }
+      out = args[++k];
+      return true;
+    };
+    auto integer = [&](std::int64_t& out, std::int64_t lo) {
+      std::string s;
+      if (!value(s)) return false;
+      if (!parse_int(s, out) || out < lo) {
+        std::fprintf(stderr, "augur bench screw: %s wants an integer >= %lld, not '%s'\n", a.c_str(),
+                     static_cast<long long>(lo), s.c_str());
+        return false;
+      }
+      return true;
+    };
+    auto number = [&](double& out) {
+      std::string s;
+      if (!value(s)) return false;
+      if (!parse_number(s, out) || !(out > 0)) {
+        std::fprintf(stderr, "augur bench screw: %s wants a positive number, not '%s'\n", a.c_str(), s.c_str());
+        return false;
+      }
+      return true;
+    };
+    std::int64_t v = 0;
+    if (a == "--help" || a == "-h") return -1;
+    if (a == "--count") { if (!integer(o.c.count, 1)) return 2; }
+    else if (a == "--steps") { if (!integer(o.c.steps, 2)) return 2; o.c.window_steps = o.c.steps / 2; }
+    else if (a == "--settle-steps") { if (!integer(o.c.settle_steps, 0)) return 2; }
+    else if (a == "--rpm") { if (!number(o.c.rpm)) return 2; }
+    else if (a == "--repeat") { if (!integer(v, 1)) return 2; o.repeat = static_cast<int>(v); }
+    else if (a == "--seed") { if (!integer(v, 1)) return 2; o.c.seed = static_cast<std::uint64_t>(v); }
+    else if (a == "--skip-liggghts") o.skip_liggghts = true;
+    else if (a == "--liggghts") { if (!value(o.liggghts)) return 2; }
+    else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
+    else if (a == "--out") { if (!value(o.out)) return 2; }
+    else if (a == "--coupling") { if (!value(o.coupling_scenario)) return 2; }
+    else if (a == "--coupling-end") { if (!number(o.coupling_end_s)) return 2; }
+    else {
+      std::fprintf(stderr, "augur bench screw: unknown option '%s' (--help lists them)\n", a.c_str());
+      return 2;
+    }
+  }
+  return 0;
+}
+
+double centre_x(const std::vector<Vec3>& x) {
+  double s = 0;
+  for (const Vec3& p : x) s += p.x;
+  return x.empty() ? 0 : s / static_cast<double>(x.size());
+}
+
+struct Result {
+  bool ok = false;
+  std::string error;
+  std::int64_t n = 0, steps = 0;
+  double seconds = 0, cpu_seconds = 0;  // the timed phase
+  double torque_Nm = 0;                 // drive torque: -(particles' torque on the screw) . rotation axis
+  double xcm_shift_m = 0;               // centre of mass along the axis, end - start
+  std::int64_t list_builds = 0;
+  std::uint64_t hash = 0;
+  double rate() const { return seconds > 0 ? static_cast<double>(n * steps) / seconds : 0; }
+  double cpu_rate() const { return cpu_seconds > 0 ? static_cast<double>(n * steps) / cpu_seconds : 0; }
+};
+
+}  // namespace
+
+ScrewStart settle_screw_bed(const ScrewCase& c) {
+  dem::Simulation sim(screw_model(c, false), c.seed);
+  sim.fill(screw_fill(c));
+  sim.run(c.settle_steps);
+  const dem::Particles& P = sim.state().particles;
+  return {P.x, P.v, P.omega};
+}
+
+namespace {
+
+Result run_augur(const ScrewCase& c, const ScrewStart& s) {
+  Result r;
+  dem::Simulation sim(screw_model(c, true), c.seed);
+  for (std::size_t i = 0; i < s.x.size(); ++i) sim.add_particle(0, 0.5 * c.diameter_m, s.x[i], s.v[i], s.w[i]);
+  sim.set_threads(1);
+  sim.refresh_forces();  // set-up (first lists and forces), untimed as in LIGGGHTS
+  const std::size_t screw = sim.model().walls.size() - 1;
+  const Vec3 u = c.rotation_axis();
+  const double x0 = centre_x(sim.state().particles.x);
+  const std::int64_t first = c.steps - c.window_steps;
+  double torque = 0;
+  const double c0 = cpu_seconds();
+  const auto t0 = Clock::now();
+  for (std::int64_t k = 0; k < c.steps; ++k) {
+    sim.step();
+    if (k >= first) torque += dot(sim.report().wall_loads[screw].torque_Nm, u);
+  }
+  r.seconds = seconds_since(t0);
+  r.cpu_seconds = cpu_seconds() - c0;
+  r.n = static_cast<std::int64_t>(sim.state().particles.size());
+  r.steps = c.steps;
+  r.torque_Nm = -torque / static_cast<double>(c.window_steps);
+  r.xcm_shift_m = centre_x(sim.state().particles.x) - x0;
+  r.list_builds = sim.state().list_builds;
+  r.hash = sim.state_hash();
+  r.ok = true;
+  return r;
+}
+
+Result run_liggghts(const ScrewCase& c, const ScrewStart& s, const Options& o) {
+  Result r;
+  WorkDir dir(o.keep_dir, "screw");
+  if (!dir.ok()) {
+    r.error = "cannot create a working folder for LIGGGHTS";
+    return r;
+  }
+  try {
+    write_liggghts_case(c, s, dir.path());
+  } catch (const std::exception& e) {
+    r.error = e.what();
+    return r;
+  }
+  // stdbuf -oL: LIGGGHTS 3.8 loses its error text unless stdout is line-buffered
+  const std::string cmd = "cd '" + dir.path() + "' && OMP_NUM_THREADS=1 stdbuf -oL " + o.liggghts +
+                          " -in in.screw -log log.liggghts > screen.txt 2>&1";
+  // LIGGGHTS prints no "% CPU use": its share of a core is taken over the whole process
+  const double cpu0 = children_cpu_seconds();
+  const auto t0 = Clock::now();
+  const int rc = std::system(cmd.c_str());
+  const double cpu_use = std::min(1.0, (children_cpu_seconds() - cpu0) / std::max(1e-9, seconds_since(t0)));
+  std::ifstream log(dir.file("screen.txt"));
+  std::string line, last_error;
+  std::vector<double> xcm;
+  bool looped = false;
+  while (std::getline(log, line)) {
+    double t = 0, v = 0;
+    int procs = 0;
+    long long nsteps = 0, natoms = 0;
+    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %lld steps with %lld atoms", &t, &procs, &nsteps,
+                    &natoms) == 4) {
+      r.seconds = t;
+      r.steps = nsteps;
+      r.n = natoms;
+      looped = true;
+    }
+    if (std::sscanf(line.c_str(), "AUGUR_XCM %lf", &v) == 1) xcm.push_back(v);
+    if (line.find("ERROR") != std::string::npos) last_error = line;
+  }
+  // torque.txt: comment lines, then "step Tx Ty Tz" (window mean)
+  std::ifstream tq(dir.file("torque.txt"));
+  Vec3 T;
+  bool have_t = false;
+  while (std::getline(tq, line)) {
+    long long step = 0;
+    if (line.empty() || line[0] == '#') continue;
+    if (std::sscanf(line.c_str(), "%lld %lf %lf %lf", &step, &T.x, &T.y, &T.z) == 4) have_t = true;
+  }
+  if (rc != 0 || !looped || xcm.size() != 2 || !have_t) {
+    r.error = "liggghts failed (exit " + std::to_string(rc) + ")" + (last_error.empty() ? "" : ": " + last_error) +
+              (o.keep_dir.empty() ? "; rerun with --keep DIR to keep its files" : "; see " + dir.file("screen.txt"));
+    return r;
+  }
+  r.cpu_seconds = r.seconds * cpu_use;
+  r.torque_Nm = -dot(T, c.rotation_axis());
+  r.xcm_shift_m = xcm[1] - xcm[0];
+  r.ok = true;
+  return r;
+}
+
+// ---- two-body checks: the contact laws of both codes, before trusting the comparison ----
+
+// One or two spheres of the case's material, no gravity, optionally against a
+// flat two-triangle mesh in the plane z = kPlaneZ; the velocities after `steps` steps.
+struct TwoBody {
+  const char* name;
+  std::vector<Vec3> x, v;
+  bool mesh = false;
+  std::int64_t steps = 400;
+};
+constexpr double kBoxM = 0.1, kPlaneZ = 0.01;
+
+dem::TriMesh check_plane() {
+  return dem::TriMesh({{0, 0, kPlaneZ}, {kBoxM, 0, kPlaneZ}, {kBoxM, kBoxM, kPlaneZ}, {0, kBoxM, kPlaneZ}},
+                      {{0, 1, 2}, {0, 2, 3}});
+}
+
+std::vector<TwoBody> two_body_cases(const ScrewCase& c) {
+  const double r = 0.5 * c.diameter_m, gap = 1e-4;
+  const Vec3 above{0.03, 0.06, kPlaneZ + r + gap};  // over the inside of a triangle
+  return {{"pair head-on, 1 m/s: e", {{0.05, 0.05, 0.05}, {0.05, 0.05, 0.05 + 2 * r + gap}}, {{0, 0, 0.5}, {0, 0, -0.5}}},
+          {"mesh head-on, 1 m/s: e", {above}, {{0, 0, -1}}, true},
+          {"mesh 45 deg, (1, 0, -1) m/s: rebound v_x (m/s), omega_y (rad/s)", {above}, {{1, 0, -1}}, true}};
+}
+
+// velocities and angular velocities after the run
+struct TwoBodyOut {
+  std::vector<Vec3> v, w;
+  bool ok = false;
+};
+
+TwoBodyOut two_body_augur(const ScrewCase& c, const TwoBody& tb) {
+  dem::Model m = screw_model(c, false);
+  m.walls.clear();
+  m.gravity_m_s2 = {};
+  m.domain.lo = {0, 0, 0};
+  m.domain.hi = {kBoxM, kBoxM, kBoxM};
+  if (tb.mesh) m.walls.push_back(dem::Wall::from_mesh("plane", std::make_shared<dem::TriMesh>(check_plane()), 0));
+  dem::Simulation sim(std::move(m), c.seed);
+  for (std::size_t i = 0; i < tb.x.size(); ++i) sim.add_particle(0, 0.5 * c.diameter_m, tb.x[i], tb.v[i]);
+  sim.run(tb.steps);
+  TwoBodyOut o;
+  // particles are reordered by cell at list builds: sort back by height
+  std::vector<std::size_t> idx(tb.x.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  const dem::Particles& P = sim.state().particles;
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return P.x[a].z < P.x[b].z; });
+  for (std::size_t i : idx) {
+    o.v.push_back(P.v[i]);
+    o.w.push_back(P.omega[i]);
+  }
+  o.ok = true;
+  return o;
+}
+
+TwoBodyOut two_body_liggghts(const ScrewCase& c, const TwoBody& tb, const Options& opt, const std::string& tag) {
+  TwoBodyOut o;
+  WorkDir dir(opt.keep_dir.empty() ? "" : opt.keep_dir + "/" + tag, "twobody");
+  if (!dir.ok()) return o;
+  {
+    std::ofstream f(dir.file("data.tb"));
+    f.precision(17);
+    f << "two-body check (augur bench screw)\n\n" << tb.x.size() << " atoms\n1 atom types\n\n0 " << kBoxM
+      << " xlo xhi\n0 " << kBoxM << " ylo yhi\n0 " << kBoxM << " zlo zhi\n\nAtoms\n\n";
+    for (std::size_t i = 0; i < tb.x.size(); ++i)
+      f << i + 1 << " 1 " << c.diameter_m << " " << c.density_kg_m3 << " " << tb.x[i].x << " " << tb.x[i].y << " "
+        << tb.x[i].z << "\n";
+    f << "\nVelocities\n\n";
+    for (std::size_t i = 0; i < tb.v.size(); ++i)
+      f << i + 1 << " " << tb.v[i].x << " " << tb.v[i].y << " " << tb.v[i].z << " 0 0 0\n";
+  }
+  if (tb.mesh) geometry::write_stl_ascii(check_plane(), dir.file("plane.stl"), "plane");
+  {
+    std::ofstream f(dir.file("in.tb"));
+    f.precision(10);
+    f << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
+      << "units si\nread_data data.tb\nneighbor " << c.skin_m << " bin\nneigh_modify delay 0\n"
+      << "fix m1 all property/global youngsModulus peratomtype " << c.youngs_modulus_Pa << "\n"
+      << "fix m2 all property/global poissonsRatio peratomtype " << c.poisson_ratio << "\n"
+      << "fix m3 all property/global coefficientRestitution peratomtypepair 1 " << c.restitution << "\n"
+      << "fix m4 all property/global coefficientFriction peratomtypepair 1 " << c.friction << "\n"
+      << "pair_style gran model hertz tangential history\npair_coeff * *\ntimestep " << c.dt_s << "\n";
+    if (tb.mesh)
+      f << "fix plane all mesh/surface file plane.stl type 1\n"
+        << "fix planewall all wall/gran model hertz tangential history mesh n_meshes 1 meshes plane\n";
+    // fix print evaluates at the last step of the run, where the computes are current
+    f << "fix integr all nve/sphere\n"
+      << "compute wy all property/atom omegay\ncompute swy all reduce sum c_wy\nvariable swy equal c_swy\n";
+    std::string line = "AUGUR_WY ${swy}";
+    for (std::size_t i = 1; i <= tb.x.size(); ++i) {
+      f << "variable vx" << i << " equal vx[" << i << "]\nvariable vz" << i << " equal vz[" << i << "]\n"
+        << "variable z" << i << " equal z[" << i << "]\n";
+      line += " AUGUR_V ${z" + std::to_string(i) + "} ${vx" + std::to_string(i) + "} ${vz" + std::to_string(i) + "}";
+    }
+    f << "fix out all print " << tb.steps << " \"" << line << "\" screen yes\nrun " << tb.steps << "\n";
+  }
+  const std::string cmd = "cd '" + dir.path() + "' && OMP_NUM_THREADS=1 stdbuf -oL " + opt.liggghts +
+                          " -in in.tb -log log.tb > screen.txt 2>&1";
+  if (std::system(cmd.c_str()) != 0) return o;
+  std::ifstream log(dir.file("screen.txt"));
+  std::string line;
+  std::vector<std::pair<double, Vec3>> rows;  // (z, v) to sort by height as on the Augur side
+  double wy = 0;
+  while (std::getline(log, line)) {
+    if (line.rfind("AUGUR_WY ", 0) != 0) continue;
+    std::istringstream in(line.substr(9));
+    in >> wy;
+    rows.clear();
+    std::string key;
+    double z = 0, vx = 0, vz = 0;
+    while (in >> key >> z >> vx >> vz) rows.push_back({z, {vx, 0, vz}});
+  }
+  if (rows.size() != tb.x.size()) return o;
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& r : rows) {
+    o.v.push_back(r.second);
+    o.w.push_back({0, rows.size() == 1 ? wy : 0, 0});
+  }
+  o.ok = true;
+  return o;
+}
+
+// "e" for head-on cases, "v_x, omega_y" for the oblique one
+std::string two_body_figure(const TwoBody& tb, const TwoBodyOut& o) {
+  if (!o.ok) return "failed";
+  if (tb.x.size() == 2) return fmt("%.5f", (o.v[1].z - o.v[0].z) / (tb.v[0].z - tb.v[1].z));
+  if (tb.v[0].x == 0) return fmt("%.5f", -o.v[0].z / tb.v[0].z);
+  return fmt("%.4f", o.v[0].x) + ", " + fmt("%.1f", o.w[0].y);
+}
+
+void keep_fastest(Result& best, const Result& r) {
+  best.seconds = std::min(best.seconds, r.seconds);
+  best.cpu_seconds = std::min(best.cpu_seconds, r.cpu_seconds);
+}
+
+}  // namespace
+
+int screw_command(const std::vector<std::string>& args) {
+  Options o;
+  const int pr = parse(args, o);
+  if (pr == -1) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (pr != 0) return 2;
+  const ScrewCase& c = o.c;
+  if (!o.skip_liggghts && !program_available(o.liggghts)) {
+    std::fprintf(stderr, "augur bench screw: LIGGGHTS ('%s') not found; install it (Debian: apt-get install liggghts), "
+                         "give --liggghts PATH, or run with --skip-liggghts\n", o.liggghts.c_str());
+    return 1;
+  }
+  std::ostringstream md;
+  auto out = [&](const std::string& s) {
+    std::fputs(s.c_str(), stdout);
+    std::fflush(stdout);
+    md << s;
+  };
+  out("## screw: " + std::to_string(c.count) + " spheres d " + fmt("%.3g", c.diameter_m * 1e3) + " mm round a screw D " +
+      fmt("%.3g", c.outer_diameter_m * 1e3) + " mm turning at " + fmt("%.4g", c.rpm) + " rpm, dt " +
+      fmt("%.3g", c.dt_s * 1e6) + " us, " + std::to_string(c.steps) + " steps timed\n\n");
+  if (!o.skip_liggghts) {
+    out("two-body checks (no gravity, dt " + fmt("%.3g", c.dt_s * 1e6) + " us, the case's material):\n\n"
+        "| test | Augur | LIGGGHTS |\n|---|---:|---:|\n");
+    int k = 0;
+    for (const TwoBody& tb : two_body_cases(c))
+      out(std::string("| ") + tb.name + " | " + two_body_figure(tb, two_body_augur(c, tb)) + " | " +
+          two_body_figure(tb, two_body_liggghts(c, tb, o, "twobody" + std::to_string(k++))) + " |\n");
+    out("\n");
+  }
+  ScrewStart start;
+  try {
+    start = settle_screw_bed(c);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "augur bench screw: settling the bed failed: %s\n", e.what());
+    return 1;
+  }
+  const std::string load0 = load_average();
+  Result a, l;
+  bool same = true;
+  for (int rep = 0; rep < o.repeat; ++rep) {
+    const Result ra = run_augur(c, start);
+    if (rep == 0) a = ra;
+    else { same = same && ra.hash == a.hash; keep_fastest(a, ra); }
+    if (o.skip_liggghts) continue;
+    const Result rl = run_liggghts(c, start, o);
+    if (!rl.ok) {
+      std::fprintf(stderr, "augur bench screw: %s\n", rl.error.c_str());
+      return 1;
+    }
+    if (rep == 0) l = rl;
+    else keep_fastest(l, rl);
+  }
+  const std::string load1 = load_average();
+  out("fastest of " + std::to_string(o.repeat) + " rounds; load average before: " + load0 + ", after: " + load1 + "\n\n");
+  out("| code (1 thread) | particle-steps/s | by CPU time | drive torque, last " + fmt("%.3g", static_cast<double>(c.window_steps) * c.dt_s) +
+      " s (N m) | centre of mass moved along the axis (mm) |\n|---|---:|---:|---:|---:|\n");
+  auto row = [&](const char* name, const Result& r) {
+    out(std::string("| ") + name + " | " + mps(r.rate()) + " | " + mps(r.cpu_rate()) + " | " + fmt("%.4f", r.torque_Nm) +
+        " | " + fmt("%.3f", r.xcm_shift_m * 1e3) + " |\n");
+  };
+  row("Augur", a);
+  if (!o.skip_liggghts) {
+    row("LIGGGHTS 3.8", l);
+    out("| Augur / LIGGGHTS | " + fmt("%.2f x", a.rate() / l.rate()) + " | " + fmt("%.2f x", a.cpu_rate() / l.cpu_rate()) +
+        " | " + fmt("%+.1f %%", 100 * (a.torque_Nm - l.torque_Nm) / l.torque_Nm) + " | " +
+        fmt("%+.1f %%", 100 * (a.xcm_shift_m - l.xcm_shift_m) / l.xcm_shift_m) + " |\n");
+  }
+  out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, state hash " +
+      hex_hash(a.hash) + (o.repeat > 1 ? (same ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");
+  if (!o.coupling_scenario.empty()) {
+    const int rc = coupling_overhead(o.coupling_scenario, o.coupling_end_s, o.repeat, out);
+    if (rc != 0) return rc;
+  }
+  if (!o.out.empty()) {
+    std::ofstream f(o.out);
+    f << md.str();
+    if (!f) {
+      std::fprintf(stderr, "augur bench screw: cannot write %s\n", o.out.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace augur::bench
