@@ -714,6 +714,8 @@ void read_machine(Obj& root, Scenario& sc) {
     ms.coupling.axis_point_m = sh.vec3("axis_point_m", {}, true);
     ms.coupling.axis = sh.direction("axis", {}, true);
     m.walls[w].moment_point = ms.coupling.axis_point_m;  // its torque is reported about the axis
+    m.walls[w].motion.axis_point_m = ms.coupling.axis_point_m;  // the train turns it about this axis: the
+    m.walls[w].motion.axis = ms.coupling.axis;                   // tight bound of dem::surface_travel
     ms.train.screw_inertia_kg_m2 = sh.num("inertia_kg_m2", "the shaft's moment of inertia about its axis > 0 (kg m^2)", positive);
     ms.train.screw_bearing = read_bearing(sh, "bearing");
     sh.finish();

@@ -60,8 +60,18 @@ bool seam_feature_is_minimum(const TriMesh& mesh, const Vec3& c_B, const Closest
 int resolve_mesh_contacts(const TriMesh& mesh, const Vec3& c_B, double radius, const std::int32_t* tris, int n,
                           ClosestPoint* cps, std::uint8_t* accepted, const Vec3* shifts, int nshifts) {
   const double r2 = radius * radius;
+  // a candidate whose plane is farther than the radius cannot touch, and then
+  // shares no touched edge or vertex either (a triangle is at least as close
+  // as each of its edges): skip its closest point (the margin keeps the
+  // result identical to computing it)
+  const double far2 = r2 * (1 + 1e-9);
   for (int k = 0; k < n; ++k) {
     const int t = tris[k];
+    const double h = mesh.plane_distance(t, c_B);
+    if (h * h >= far2) {
+      cps[k] = {{}, INFINITY, Feature::face, 0};
+      continue;
+    }
     cps[k] = closest_point_on_triangle(c_B, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2));
   }
   int count = 0;

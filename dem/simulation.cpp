@@ -143,9 +143,7 @@ double Simulation::wall_displacement_bound() const {
   double d = 0;
   for (std::size_t w = 0; w < model_.walls.size(); ++w) {
     if (model_.walls[w].motion.kind == WallMotion::Kind::fixed) continue;
-    const WallState& s = state_.walls[w];
-    const double turn = rotation_angle(s.X_WB.q * conj(s.X_WB_build.q));
-    d = std::max(d, norm(s.X_WB.p - s.X_WB_build.p) + turn * wall_reach_[w]);
+    d = std::max(d, surface_travel(wall_reach_[w], state_.walls[w]));
   }
   return d;
 }

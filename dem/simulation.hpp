@@ -91,7 +91,7 @@ class Simulation {
   EnergyKernel elastic_energy_ = nullptr;
   bool tangential_history_ = false, rolling_history_ = false;
   int threads_ = 1;
-  std::vector<double> wall_reach_;
+  std::vector<Wall::Reach> wall_reach_;
 };
 
 }  // namespace augur::dem

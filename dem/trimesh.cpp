@@ -140,6 +140,15 @@ void TriMesh::build() {
       for (int k = 0; k < 3; ++k) vert_tris_[static_cast<size_t>(fill[tris_[t][k]]++)] = t;
   }
 
+  // planes: unit normal and offset per triangle (zero for a degenerate one)
+  planes_.resize(static_cast<size_t>(nt));
+  for (int t = 0; t < nt; ++t) {
+    const Vec3 a = vertex(t, 0), nn = cross(vertex(t, 1) - a, vertex(t, 2) - a);
+    const double l = norm(nn);
+    const Vec3 u = l > 0 ? (1 / l) * nn : Vec3{};
+    planes_[static_cast<size_t>(t)] = {u.x, u.y, u.z, dot(u, a)};
+  }
+
   // query grid: cells about one mean edge long, at most ~4M cells
   cell_ = std::max(mean_edge_, diag / 160.0);
   if (!(cell_ > 0)) cell_ = 1;

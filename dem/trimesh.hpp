@@ -69,6 +69,13 @@ class TriMesh {
   // inconsistently wound triangles, bad indices, non-finite coordinates).
   const std::vector<MeshIssue>& issues() const { return issues_; }
 
+  // Signed distance from p to the plane of triangle t (0 for a degenerate
+  // triangle); its magnitude never exceeds the distance to the triangle.
+  double plane_distance(int t, const Vec3& p) const {
+    const std::array<double, 4>& q = planes_[static_cast<std::size_t>(t)];
+    return q[0] * p.x + q[1] * p.y + q[2] * p.z - q[3];
+  }
+
   // Triangles whose distance to p is below r (appended to out, ascending, unique).
   void triangles_near(const Vec3& p, double r, std::vector<int>& out) const;
 
@@ -82,6 +89,7 @@ class TriMesh {
   std::vector<std::array<int, 3>> tri_edges_;
   std::vector<int> edge_off_, edge_tris_;  // CSR: triangles of each edge
   std::vector<int> vert_off_, vert_tris_;  // CSR: triangles of each vertex
+  std::vector<std::array<double, 4>> planes_;  // unit normal, offset (per triangle)
   std::vector<MeshIssue> issues_;
   Vec3 lo_, hi_;
   double mean_edge_ = 0, max_edge_ = 0, min_edge_ = 0;

@@ -5,20 +5,35 @@
 
 namespace augur::dem {
 
-double Wall::reach(const Vec3& domain_lo, const Vec3& domain_hi) const {
+Wall::Reach Wall::reach(const Vec3& domain_lo, const Vec3& domain_hi) const {
+  Reach r;
+  r.axis_point = motion.axis_point_m;  // body frame = world frame at t = 0
+  r.axis = normalized(motion.axis);
+  auto add = [&](const Vec3& p) {
+    const Vec3 v = p - r.axis_point;
+    const double a = dot(v, r.axis);
+    r.axial_m = std::max(r.axial_m, std::fabs(a));
+    r.radial_m = std::max(r.radial_m, norm(v - a * r.axis));
+  };
+  // a triangle's farthest point from a line (or along it) is one of its vertices
   if (kind == Kind::mesh) {
-    double r2 = 0;
-    for (const auto& v : mesh->vertices()) r2 = std::max(r2, norm2(v));
-    return std::sqrt(r2);
+    for (const auto& v : mesh->vertices()) add(v);
+    return r;
   }
   // unbounded surfaces: the farthest point of the domain the particles can reach
-  double r2 = 0;
-  for (int c = 0; c < 8; ++c) {
-    const Vec3 corner{(c & 1) ? domain_hi.x : domain_lo.x, (c & 2) ? domain_hi.y : domain_lo.y,
-                      (c & 4) ? domain_hi.z : domain_lo.z};
-    r2 = std::max(r2, norm2(corner));
-  }
-  return std::sqrt(r2);
+  for (int c = 0; c < 8; ++c)
+    add({(c & 1) ? domain_hi.x : domain_lo.x, (c & 2) ? domain_hi.y : domain_lo.y, (c & 4) ? domain_hi.z : domain_lo.z});
+  return r;
+}
+
+double surface_travel(const Wall::Reach& r, const WallState& s) {
+  // a surface point s_B moves by R_b (Q - 1)(s_B - a) + d(a), Q = R_b^T R; split
+  // s_B - a into its parts along and across u: |(Q - 1) u| = |R u - R_b u|, and
+  // |(Q - 1) v| <= theta |v| across
+  const double theta = rotation_angle(s.X_WB.q * conj(s.X_WB_build.q));
+  const double d_axis = norm(s.X_WB.to_world(r.axis_point) - s.X_WB_build.to_world(r.axis_point));
+  const double tilt = norm(rotate(s.X_WB.q, r.axis) - rotate(s.X_WB_build.q, r.axis));
+  return d_axis + theta * r.radial_m + r.axial_m * tilt;
 }
 
 WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c) {

@@ -82,9 +82,15 @@ struct Wall {
     return w;
   }
 
-  // Largest distance from the body origin to any surface point the
-  // particles can touch (m); bounds how far a rotation moves the surface.
-  double reach(const Vec3& domain_lo, const Vec3& domain_hi) const;
+  // How far the surface points the particles can touch lie from the wall's
+  // axis (motion.axis_point_m, motion.axis): bounds how far a rigid motion
+  // moves the surface (surface_travel).
+  struct Reach {
+    Vec3 axis_point, axis{0, 0, 1};  // body frame
+    double radial_m = 0;             // largest distance from the axis line
+    double axial_m = 0;              // largest |distance along the axis| from axis_point
+  };
+  Reach reach(const Vec3& domain_lo, const Vec3& domain_hi) const;
 };
 
 // Pose and twist of a wall: state.
@@ -111,6 +117,15 @@ struct WallTouch {
   Vec3 n;          // unit normal, wall -> sphere centre
   double gap = 0;  // distance from the surface to the centre (m); overlap = radius - gap
 };
+
+// Upper bound on how far any surface point of a wall moved from its pose at
+// the last list build (X_WB_build) to now, for any rigid motion:
+//   |d(a)| + theta rho + l |R u - R_build u|
+// with d(a) the displacement of the axis point, theta the relative rotation
+// angle, rho and l the radial and axial reach about the axis u.  For a
+// rotation about the wall's own axis it is theta rho, the exact arc of the
+// outermost point (not theta times the distance from the body origin).
+double surface_travel(const Wall::Reach& r, const WallState& s);
 
 // Analytic walls: nearest surface point to a world point c (planes and cylinders).
 WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c);
