@@ -27,10 +27,10 @@ int screw_command(const std::vector<std::string>& args);
 ScrewStart settle_screw_bed(const ScrewCase& c);
 
 // Times the scenario at `path` (with a machine section) shortened to end_s,
-// coupled and with its shaft wall prescribed, alternating, the fastest of
-// max(2, repeat) each; writes a table through `out`.  Returns 0, 1 (a run
-// failed) or 2 (not such a scenario).
-int coupling_overhead(const std::string& path, double end_s, int repeat,
+// its inlets' mass rates times feed_factor, coupled and with its shaft wall
+// prescribed, alternating, the fastest of max(2, repeat) each; writes a table
+// through `out`.  Returns 0, 1 (a run failed) or 2 (not such a scenario).
+int coupling_overhead(const std::string& path, double end_s, double feed_factor, int repeat,
                       const std::function<void(const std::string&)>& out);
 
 }  // namespace augur::bench

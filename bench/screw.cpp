@@ -37,6 +37,7 @@ struct Options {
   std::string keep_dir, out;
   std::string coupling_scenario;     // non-empty: also the coupling-overhead measurement
   double coupling_end_s = 0.6;
+  double coupling_feed = 1;           // inlet mass rates scaled by this in the coupling runs
 };
 
 const char* kHelp =
@@ -110,6 +111,7 @@ int parse(const std::vector<std::string>& args, Options& o) {
     else if (a == "--out") { if (!value(o.out)) return 2; }
     else if (a == "--coupling") { if (!value(o.coupling_scenario)) return 2; }
     else if (a == "--coupling-end") { if (!number(o.coupling_end_s)) return 2; }
+    else if (a == "--coupling-feed") { if (!number(o.coupling_feed)) return 2; }
     else {
       std::fprintf(stderr, "augur bench screw: unknown option '%s' (--help lists them)\n", a.c_str());
       return 2;
@@ -448,7 +450,7 @@ int screw_command(const std::vector<std::string>& args) {
   out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, state hash " +
       hex_hash(a.hash) + (o.repeat > 1 ? (same ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");
   if (!o.coupling_scenario.empty()) {
-    const int rc = coupling_overhead(o.coupling_scenario, o.coupling_end_s, o.repeat, out);
+    const int rc = coupling_overhead(o.coupling_scenario, o.coupling_end_s, o.coupling_feed, o.repeat, out);
     if (rc != 0) return rc;
   }
   if (!o.out.empty()) {

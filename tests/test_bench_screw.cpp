@@ -147,12 +147,12 @@ TEST(BenchScrew, CommandRunsAgainstLiggghts) {
 
 TEST(BenchScrew, CouplingOverheadOfTheConveyor) {
   std::string text;
-  const int rc = bench::coupling_overhead(std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_conveyor.yaml", 0.004, 1,
+  const int rc = bench::coupling_overhead(std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_conveyor.yaml", 0.004, 2, 1,
                                           [&](const std::string& s) { text += s; });
   EXPECT_EQ(rc, 0);
   EXPECT_NE(text.find("| overhead |"), std::string::npos) << text;
   // not a scenario with a machine section (exit 2)
-  EXPECT_EQ(bench::coupling_overhead(std::string(AUGUR_SOURCE_DIR) + "/scenarios/settle.yaml", 0.004, 1,
+  EXPECT_EQ(bench::coupling_overhead(std::string(AUGUR_SOURCE_DIR) + "/scenarios/settle.yaml", 0.004, 1, 1,
                                      [](const std::string&) {}),
             2);
 }
