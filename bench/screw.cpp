@@ -217,6 +217,8 @@ Result run_liggghts(const ScrewCase& c, const ScrewStart& s, const Options& o) {
       looped = true;
     }
     if (std::sscanf(line.c_str(), "AUGUR_XCM %lf", &v) == 1) xcm.push_back(v);
+    long long builds = 0;
+    if (std::sscanf(line.c_str(), "Neighbor list builds = %lld", &builds) == 1) r.list_builds = builds;
     if (line.find("ERROR") != std::string::npos) last_error = line;
   }
   // torque.txt: comment lines, then "step Tx Ty Tz" (window mean)
@@ -446,6 +448,16 @@ int screw_command(const std::vector<std::string>& args) {
     out("| Augur / LIGGGHTS | " + fmt("%.2f x", a.rate() / l.rate()) + " | " + fmt("%.2f x", a.cpu_rate() / l.cpu_rate()) +
         " | " + fmt("%+.1f %%", 100 * (a.torque_Nm - l.torque_Nm) / l.torque_Nm) + " | " +
         fmt("%+.1f %%", 100 * (a.xcm_shift_m - l.xcm_shift_m) / l.xcm_shift_m) + " |\n");
+  }
+  if (!o.skip_liggghts) {
+    // tolerances: the conveyed material is set by the flights' kinematics (5 %);
+    // the torque is friction-dominated, and the two tangential laws differ by
+    // 6-10 % in one oblique impact (the two-body table), so 10 % at best
+    const double dx = std::fabs(a.xcm_shift_m - l.xcm_shift_m) / std::fabs(l.xcm_shift_m);
+    const double dt = std::fabs(a.torque_Nm - l.torque_Nm) / std::fabs(l.torque_Nm);
+    out("\nconveyed material " + std::string(dx <= 0.05 ? "agrees" : "DIFFERS") + " within 5 %: " +
+        fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.10 ? "agrees" : "DIFFERS") + " within 10 %: " +
+        fmt("%.1f %%", 100 * dt) + "; LIGGGHTS " + std::to_string(l.list_builds) + " list builds\n");
   }
   out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, state hash " +
       hex_hash(a.hash) + (o.repeat > 1 ? (same ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");

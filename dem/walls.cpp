@@ -14,6 +14,7 @@ Wall::Reach Wall::reach(const Vec3& domain_lo, const Vec3& domain_hi) const {
     const double a = dot(v, r.axis);
     r.axial_m = std::max(r.axial_m, std::fabs(a));
     r.radial_m = std::max(r.radial_m, norm(v - a * r.axis));
+    r.origin_m = std::max(r.origin_m, norm(p));
   };
   // a triangle's farthest point from a line (or along it) is one of its vertices
   if (kind == Kind::mesh) {
@@ -33,7 +34,9 @@ double surface_travel(const Wall::Reach& r, const WallState& s) {
   const double theta = rotation_angle(s.X_WB.q * conj(s.X_WB_build.q));
   const double d_axis = norm(s.X_WB.to_world(r.axis_point) - s.X_WB_build.to_world(r.axis_point));
   const double tilt = norm(rotate(s.X_WB.q, r.axis) - rotate(s.X_WB_build.q, r.axis));
-  return d_axis + theta * r.radial_m + r.axial_m * tilt;
+  const double about_axis = d_axis + theta * r.radial_m + r.axial_m * tilt;
+  const double about_origin = norm(s.X_WB.p - s.X_WB_build.p) + theta * r.origin_m;  // any motion, any axis
+  return std::min(about_axis, about_origin);
 }
 
 WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c) {

@@ -89,6 +89,7 @@ struct Wall {
     Vec3 axis_point, axis{0, 0, 1};  // body frame
     double radial_m = 0;             // largest distance from the axis line
     double axial_m = 0;              // largest |distance along the axis| from axis_point
+    double origin_m = 0;             // largest distance from the body origin
   };
   Reach reach(const Vec3& domain_lo, const Vec3& domain_hi) const;
 };
@@ -120,11 +121,11 @@ struct WallTouch {
 
 // Upper bound on how far any surface point of a wall moved from its pose at
 // the last list build (X_WB_build) to now, for any rigid motion:
-//   |d(a)| + theta rho + l |R u - R_build u|
-// with d(a) the displacement of the axis point, theta the relative rotation
-// angle, rho and l the radial and axial reach about the axis u.  For a
-// rotation about the wall's own axis it is theta rho, the exact arc of the
-// outermost point (not theta times the distance from the body origin).
+//   min(|d(a)| + theta rho + l |R u - R_build u|,  |d(o)| + theta r_o)
+// with d(a), d(o) the displacements of the axis point and the body origin,
+// theta the relative rotation angle, rho and l the radial and axial reach
+// about the axis u, r_o the reach from the origin.  For a rotation about the
+// wall's own axis it is theta rho, the exact arc of the outermost point.
 double surface_travel(const Wall::Reach& r, const WallState& s);
 
 // Analytic walls: nearest surface point to a world point c (planes and cylinders).
