@@ -455,8 +455,8 @@ int screw_command(const std::vector<std::string>& args) {
     // 6-10 % in one oblique impact (the two-body table), so 10 % at best
     const double dx = std::fabs(a.xcm_shift_m - l.xcm_shift_m) / std::fabs(l.xcm_shift_m);
     const double dt = std::fabs(a.torque_Nm - l.torque_Nm) / std::fabs(l.torque_Nm);
-    out("\nconveyed material " + std::string(dx <= 0.05 ? "agrees" : "DIFFERS") + " within 5 %: " +
-        fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.10 ? "agrees" : "DIFFERS") + " within 10 %: " +
+    out("\nconveyed material " + std::string(dx <= 0.05 ? "agrees within" : "DIFFERS by more than") + " 5 %: " +
+        fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.10 ? "agrees within" : "DIFFERS by more than") + " 10 %: " +
         fmt("%.1f %%", 100 * dt) + "; LIGGGHTS " + std::to_string(l.list_builds) + " list builds\n");
   }
   out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, state hash " +
