@@ -27,6 +27,7 @@ usage: augur <command> [options]
 commands:
   run SCENARIO.yaml   run a scenario (augur run --help)
   bench settle        settle benchmark, Augur vs LAMMPS side by side (augur bench settle --help)
+  bench screw         moving-mesh benchmark, Augur vs LIGGGHTS side by side (augur bench screw --help)
   check SCENARIO.yaml validate a scenario and print the derived time step, without running
   sweep SCENARIO.yaml run a parameter study, --vary KEY=a:b:step ... (augur sweep --help)
   size SCENARIO.yaml  size the drive motor and gearbox of a conveyor (augur size --help)
@@ -69,6 +70,8 @@ const char* kBenchHelp = R"(usage: augur bench <case> [options]
 cases:
   settle   4096 spheres settling in a closed box, Augur and LAMMPS in the same invocation,
            plus scaling with particle count and the 2-thread speed-up (augur bench settle --help)
+  screw    a screw turning in a bed of 4000 spheres, Augur and LIGGGHTS in the same invocation;
+           --coupling SCENARIO adds the drive-train coupling overhead (augur bench screw --help)
 )";
 
 bool is_help(const std::string& a) { return a == "--help" || a == "-h" || a == "help"; }
@@ -176,6 +179,7 @@ int cmd_bench(const std::vector<std::string>& a) {
     return a.empty() ? kExitBadInput : kExitOk;
   }
   if (a[0] == "settle") return augur::bench::settle_command(std::vector<std::string>(a.begin() + 1, a.end()));
+  if (a[0] == "screw") return augur::bench::screw_command(std::vector<std::string>(a.begin() + 1, a.end()));
   throw BadArgs{"unknown benchmark '" + a[0] + "' (see augur bench --help)"};
 }
 

@@ -855,6 +855,8 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
     check_shaft_axis(sh, m.walls[w], ms.coupling, rmin);
     check_faceting(sh, m.walls[w], ms.coupling, rmin);
     m.walls[w].moment_point = ms.coupling.axis_point_m;  // its torque is reported about the axis
+    m.walls[w].motion.axis_point_m = ms.coupling.axis_point_m;  // the train turns it about this axis: the
+    m.walls[w].motion.axis = ms.coupling.axis;                   // tight bound of dem::surface_travel
     // the shaft's inertia: given, or from the wall's mesh and a density
     if (sh.has("inertia_kg_m2")) {
       if (sh.has("density_kg_m3"))
