@@ -3,6 +3,7 @@
 // 130 interrupted (checkpoint written; continue with --resume).
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 #include <exception>
 #include <string>
 #include <vector>
@@ -153,6 +154,13 @@ int cmd_check(const std::vector<std::string>& a) {
               "  bound min(0.5 t_R, t_H/10) = %.4g s; %.0f steps for %.4g s\n",
               scenario.c_str(), sc.model.dt_s, sc.model.dt_s / b.rayleigh_time_s, b.rayleigh_time_s, b.contact_time_s,
               b.impact_speed_m_s, b.bound_s, std::ceil(sc.end_s / sc.model.dt_s), sc.end_s);
+  if (sc.screw) {
+    const augur::app::ScrewGeometry& g = sc.screw->geometry;
+    std::printf("  screw (%s): outer diameter %.4g m, shaft %.4g m, pitch %.4g m, length %.4g m, incline %.3g deg; "
+                "hold-up and fill level in the time series, CEMA / ISO 7119 estimates in summary.json\n",
+                sc.screw->source.c_str(), g.outer_diameter_m, g.shaft_diameter_m, g.pitch_m, g.length_m,
+                g.incline_rad * 180 / std::numbers::pi);
+  }
   return kExitOk;
 }
 

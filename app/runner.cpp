@@ -9,12 +9,16 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <fstream>
 #include <numbers>
 #include <optional>
 #include <sstream>
 
 #include "app/checkpoint.hpp"
+#include "app/estimates.hpp"
+#include "app/sensors.hpp"
 #include "dem/simulation.hpp"
 #include "io/run_output.hpp"
 
@@ -53,56 +57,11 @@ std::string clock_text(double s) {
 
 // --- the run ------------------------------------------------------------------
 
-// Time-series columns: fixed ones, then per outlet and per wall.
-std::vector<io::Column> series_columns(const Scenario& sc) {
-  const dem::Model& m = sc.model;
-  std::vector<io::Column> c = {{"time_s", "s"},
-                               {"step", "1"},
-                               {"particles", "1"},
-                               {"kinetic_energy_J", "J"},
-                               {"rotational_energy_J", "J"},
-                               {"potential_energy_J", "J"},
-                               {"elastic_energy_J", "J"},
-                               {"pair_contacts", "1"},
-                               {"wall_contacts", "1"},
-                               {"max_overlap_ratio", "1"},
-                               {"mass_present_kg", "kg"},
-                               {"mass_inserted_kg", "kg"},
-                               {"mass_discharged_kg", "kg"},
-                               {"mass_lost_kg", "kg"}};
-  for (const auto& o : m.outlets) {
-    c.push_back({"outlet." + o.name + ".discharged_kg", "kg"});
-    c.push_back({"outlet." + o.name + ".mass_flow_kg_s", "kg/s"});
-  }
-  if (sc.machine) {
-    for (io::Column col : std::vector<io::Column>{{"shaft_speed_rpm", "rev/min"},
-                                                  {"motor_speed_rpm", "rev/min"},
-                                                  {"motor_torque_Nm", "N m"},
-                                                  {"coupling_torque_Nm", "N m"},
-                                                  {"shaft_torque_dem_Nm", "N m"},
-                                                  {"mechanical_power_W", "W"},
-                                                  {"motor_work_J", "J"},
-                                                  {"dem_work_on_shaft_J", "J"},
-                                                  {"gear_loss_J", "J"},
-                                                  {"bearing_loss_J", "J"},
-                                                  {"motor_current_A", "A"},
-                                                  {"electrical_power_W", "W"},
-                                                  {"electrical_energy_J", "J"},
-                                                  {"motor_loss_J", "J"},
-                                                  {"drive_tripped", "1"}})
-      c.push_back(col);
-  }
-  const char* xyz[3] = {"x", "y", "z"};
-  for (const auto& w : m.walls) {
-    for (int d = 0; d < 3; ++d) c.push_back({"wall." + w.name + ".force_" + xyz[d] + "_N", "N"});
-    for (int d = 0; d < 3; ++d) c.push_back({"wall." + w.name + ".torque_" + xyz[d] + "_Nm", "N m"});
-  }
-  return c;
-}
-
 class Runner {
  public:
-  Runner(const Scenario& sc, const RunOptions& opt, fs::path dir) : sc_(sc), opt_(opt), dir_(std::move(dir)) {}
+  Runner(const Scenario& sc, const RunOptions& opt, fs::path dir) : sc_(sc), opt_(opt), dir_(std::move(dir)) {
+    for (double tau : sc_.load_cell_tau_s) load_cells_.emplace_back(tau);
+  }
 
   int start() {
     try {
@@ -126,7 +85,8 @@ class Runner {
     for (const char* f : {"checkpoint.bin", "checkpoint.json", "summary.json"}) fs::remove(dir_ / f);
     io::write_file_atomic(dir_ / "scenario.yaml", sc_.text);
     io::write_file_atomic(dir_ / "source_path.txt", fs::absolute(sc_.path).string());
-    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, series_columns(sc_)));
+    make_columns();
+    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, column_names()));
     last_outlet_kg_.assign(sc_.model.outlets.size(), 0.0);
     last_row_time_s_ = 0;
     record(true);
@@ -140,17 +100,21 @@ class Runner {
     make_machine();
     sim_->set_threads(opt_.threads);
     sim_->restore(s);
-    // extra: the runner's row memory (1 + outlets), then the machine (15 + 8 + 13)
-    const std::size_t nrun = 1 + sc_.model.outlets.size(), nmach = coupling_ ? 36 : 0;
-    if (extra.size() != nrun + nmach) throw std::runtime_error("checkpoint.bin does not match this scenario (outlets or machine differ)");
+    // extra: the runner's row memory (1 + outlets), then the machine (15 + 8 + 13), then the load cells (2 per outlet)
+    const std::size_t nout = sc_.model.outlets.size(), nrun = 1 + nout, nmach = coupling_ ? 36 : 0;
+    if (extra.size() != nrun + nmach + 2 * nout)
+      throw std::runtime_error("checkpoint.bin does not match this scenario (outlets or machine differ)");
     last_row_time_s_ = extra[0];
     last_outlet_kg_.assign(extra.begin() + 1, extra.begin() + static_cast<long>(nrun));
     if (coupling_) {
       const auto m = extra.begin() + static_cast<long>(nrun);
       train_->load(std::vector<double>(m, m + 15));
       coupling_->load(std::vector<double>(m + 15, m + 23));
-      load_drive(std::vector<double>(m + 23, extra.end()));
+      load_drive(std::vector<double>(m + 23, m + 36));
     }
+    const std::size_t c0 = nrun + nmach;
+    for (std::size_t k = 0; k < nout; ++k) load_cells_[k].load(extra[c0 + 2 * k], extra[c0 + 2 * k + 1]);
+    make_columns();
     out_.emplace(io::RunOutput::reopen(dir_, s.step));
     std::fprintf(stderr, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(),
                  static_cast<long long>(s.step), s.time_s);
@@ -177,6 +141,7 @@ class Runner {
       else
         sim_->step();
       particle_steps += static_cast<double>(sim_->state().particles.size());
+      sense_step(dt);
       const std::int64_t k = sim_->state().step;
       const bool last = k == total;
       record(false, k % every_row == 0 || last, (every_snap && k % every_snap == 0) || last);
@@ -213,59 +178,107 @@ class Runner {
     return status;
   }
 
+  // The time-series columns, one table: name, unit and how the value is read.
+  // A value may use row_ (energies, step report, hold-up of this row) and the
+  // row memory (last_row_time_s_, last_outlet_kg_, updated after the row).
+  struct SeriesColumn {
+    std::string name, unit;
+    std::function<double()> value;
+  };
+  struct RowContext {
+    dem::Energies e;
+    dem::StepReport r;
+    Holdup holdup;
+  };
+
+  void make_columns() {
+    cols_.clear();
+    auto col = [this](std::string name, std::string unit, std::function<double()> f) {
+      cols_.push_back({std::move(name), std::move(unit), std::move(f)});
+    };
+    const dem::State& s = sim_->state();
+    const dem::MassLedger& L = s.ledger;
+    col("time_s", "s", [&s] { return s.time_s; });
+    col("step", "1", [&s] { return static_cast<double>(s.step); });
+    col("particles", "1", [&s] { return static_cast<double>(s.particles.size()); });
+    col("kinetic_energy_J", "J", [this] { return row_.e.kinetic_translational_J; });
+    col("rotational_energy_J", "J", [this] { return row_.e.kinetic_rotational_J; });
+    col("potential_energy_J", "J", [this] { return row_.e.gravitational_J; });
+    col("elastic_energy_J", "J", [this] { return row_.e.elastic_J; });
+    col("pair_contacts", "1", [this] { return static_cast<double>(row_.r.pair_contacts); });
+    col("wall_contacts", "1", [this] { return static_cast<double>(row_.r.wall_contacts); });
+    col("max_overlap_ratio", "1", [this] { return row_.r.max_overlap_ratio; });
+    col("mass_present_kg", "kg", [this] { return sim_->particle_mass_kg(); });
+    col("mass_inserted_kg", "kg", [&L] { return L.inserted_kg; });
+    col("mass_discharged_kg", "kg", [&L] { return L.discharged_kg; });
+    col("mass_lost_kg", "kg", [&L] { return L.lost_kg; });
+    for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k) {
+      const std::string o = "outlet." + sc_.model.outlets[k].name;
+      col(o + ".discharged_kg", "kg", [&L, k] { return L.outlet_kg[k]; });
+      col(o + ".mass_flow_kg_s", "kg/s", [this, &L, &s, k] {
+        const double dt_row = s.time_s - last_row_time_s_;
+        return dt_row > 0 ? (L.outlet_kg[k] - last_outlet_kg_[k]) / dt_row : 0.0;
+      });
+      col(o + ".load_cell_kg_s", "kg/s", [this, k] { return load_cells_[k].flow_kg_s(); });
+    }
+    if (coupling_) {
+      constexpr double rpm = 60 / (2 * std::numbers::pi);
+      col("shaft_speed_rpm", "rev/min", [this] { return train_->screw_speed_rad_s() * rpm; });
+      col("motor_speed_rpm", "rev/min", [this] { return train_->rotor_speed_rad_s() * rpm; });
+      col("motor_torque_Nm", "N m", [this] { return coupling_->motor_torque_Nm(); });
+      col("coupling_torque_Nm", "N m", [this] { return train_->coupling_torque_Nm(); });
+      col("shaft_torque_dem_Nm", "N m", [this] { return coupling_->load_torque_Nm(); });
+      col("mechanical_power_W", "W", [this] { return coupling_->motor_torque_Nm() * train_->rotor_speed_rad_s(); });
+      col("motor_work_J", "J", [this] { return train_->energy().motor_work_J; });
+      col("dem_work_on_shaft_J", "J", [this] { return coupling_->dem_work_on_screw_J(); });
+      col("gear_loss_J", "J", [this] { return train_->energy().gear_loss_J; });
+      col("bearing_loss_J", "J", [this] { return train_->energy().bearing_loss_J; });
+      col("motor_current_A", "A", [this] { return drive_out_.current_A; });
+      col("electrical_power_W", "W", [this] { return drive_out_.P_electrical_W; });
+      col("electrical_energy_J", "J", [this] { return electrical_J_; });
+      col("motor_loss_J", "J", [this] { return motor_loss_J_; });
+      col("drive_tripped", "1", [this] { return drive_out_.tripped ? 1.0 : 0.0; });
+    }
+    if (sc_.screw) {
+      const double annulus = sc_.screw->swept.annulus_volume_m3();
+      col("holdup_kg", "kg", [this] { return row_.holdup.mass_kg; });
+      col("fill_level", "1", [this, annulus] { return row_.holdup.bulk_volume_m3 / annulus; });
+    }
+    const char* xyz[3] = {"x", "y", "z"};
+    for (std::size_t w = 0; w < sc_.model.walls.size(); ++w) {
+      auto load = [this, w] { return w < row_.r.wall_loads.size() ? row_.r.wall_loads[w] : dem::WallLoad{}; };
+      const std::string n = "wall." + sc_.model.walls[w].name;
+      for (int d = 0; d < 3; ++d) col(n + ".force_" + xyz[d] + "_N", "N", [load, d] { return load().force_N[d]; });
+      for (int d = 0; d < 3; ++d) col(n + ".torque_" + xyz[d] + "_Nm", "N m", [load, d] { return load().torque_Nm[d]; });
+    }
+  }
+
+  std::vector<io::Column> column_names() const {
+    std::vector<io::Column> c;
+    for (const SeriesColumn& x : cols_) c.push_back({x.name, x.unit});
+    return c;
+  }
+
+  // Sensors that see every step: the outlets' load cells.
+  void sense_step(double dt) {
+    const dem::MassLedger& L = sim_->state().ledger;
+    for (std::size_t k = 0; k < load_cells_.size(); ++k) load_cells_[k].advance(L.outlet_kg[k], dt);
+  }
+
   // One series row (and a snapshot) of the current state.
   void record(bool first, bool row = true, bool snap = true) {
     const dem::State& s = sim_->state();
     if (first) snap = row = true;
     if (snap) out_->write_snapshot(s);
     if (!row) return;
-    const dem::Energies e = sim_->energies();
-    const dem::StepReport& r = sim_->report();
-    const dem::MassLedger& L = s.ledger;
-    std::vector<double> v = {s.time_s,
-                             static_cast<double>(s.step),
-                             static_cast<double>(s.particles.size()),
-                             e.kinetic_translational_J,
-                             e.kinetic_rotational_J,
-                             e.gravitational_J,
-                             e.elastic_J,
-                             static_cast<double>(r.pair_contacts),
-                             static_cast<double>(r.wall_contacts),
-                             r.max_overlap_ratio,
-                             sim_->particle_mass_kg(),
-                             L.inserted_kg,
-                             L.discharged_kg,
-                             L.lost_kg};
-    const double dt_row = s.time_s - last_row_time_s_;
-    for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k) {
-      v.push_back(L.outlet_kg[k]);
-      v.push_back(dt_row > 0 ? (L.outlet_kg[k] - last_outlet_kg_[k]) / dt_row : 0.0);
-      last_outlet_kg_[k] = L.outlet_kg[k];
-    }
-    if (coupling_) {
-      const machine::ShaftTrainEnergy en = train_->energy();
-      const double rpm = 60 / (2 * std::numbers::pi);
-      v.push_back(train_->screw_speed_rad_s() * rpm);
-      v.push_back(train_->rotor_speed_rad_s() * rpm);
-      v.push_back(coupling_->motor_torque_Nm());
-      v.push_back(train_->coupling_torque_Nm());
-      v.push_back(coupling_->load_torque_Nm());
-      v.push_back(coupling_->motor_torque_Nm() * train_->rotor_speed_rad_s());
-      v.push_back(en.motor_work_J);
-      v.push_back(coupling_->dem_work_on_screw_J());
-      v.push_back(en.gear_loss_J);
-      v.push_back(en.bearing_loss_J);
-      v.push_back(drive_out_.current_A);
-      v.push_back(drive_out_.P_electrical_W);
-      v.push_back(electrical_J_);
-      v.push_back(motor_loss_J_);
-      v.push_back(drive_out_.tripped ? 1.0 : 0.0);
-    }
-    for (std::size_t w = 0; w < sc_.model.walls.size(); ++w) {
-      const dem::WallLoad load = w < r.wall_loads.size() ? r.wall_loads[w] : dem::WallLoad{};
-      for (int d = 0; d < 3; ++d) v.push_back(load.force_N[d]);
-      for (int d = 0; d < 3; ++d) v.push_back(load.torque_Nm[d]);
-    }
+    row_.e = sim_->energies();
+    row_.r = sim_->report();
+    if (sc_.screw) row_.holdup = holdup(s.particles, sc_.screw->swept, sc_.bulk_density_kg_m3);
+    std::vector<double> v;
+    v.reserve(cols_.size());
+    for (const SeriesColumn& c : cols_) v.push_back(c.value());
+    // row memory
+    last_outlet_kg_ = s.ledger.outlet_kg;
     last_row_time_s_ = s.time_s;
     out_->append_row(v);
   }
@@ -289,6 +302,10 @@ class Runner {
       const std::vector<double> c = coupling_->save(), d = save_drive();
       extra.insert(extra.end(), c.begin(), c.end());
       extra.insert(extra.end(), d.begin(), d.end());
+    }
+    for (const LoadCell& lc : load_cells_) {
+      const std::vector<double> y = lc.save();
+      extra.insert(extra.end(), y.begin(), y.end());
     }
     return extra;
   }
@@ -359,6 +376,7 @@ class Runner {
             {"outlets", outlets},
             {"walls_final", walls},
             {"machine", machine_summary()},
+            {"estimates", estimates_summary()},
             {"state_hash", std::string(hash)}});
     if (backlog > 0.05 * std::max(L.inserted_kg, 1e-30))
       std::fprintf(stderr, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n", backlog);
@@ -373,11 +391,15 @@ class Runner {
     if (!coupling_) return nullptr;
     out_->flush();
     const io::SeriesTable t = io::read_series_csv(dir_ / "series.csv");
-    const std::vector<std::pair<std::string, std::string>> keys = {
+    std::vector<std::pair<std::string, std::string>> keys = {
         {"shaft_speed_rpm", "shaft_speed_rpm"},       {"shaft_torque_Nm", "coupling_torque_Nm"},
         {"shaft_torque_dem_Nm", "shaft_torque_dem_Nm"}, {"motor_torque_Nm", "motor_torque_Nm"},
         {"motor_current_A", "motor_current_A"},       {"mechanical_power_W", "mechanical_power_W"},
         {"electrical_power_W", "electrical_power_W"}};
+    if (sc_.screw) {
+      keys.emplace_back("holdup_kg", "holdup_kg");
+      keys.emplace_back("fill_level", "fill_level");
+    }
     const double t0 = 0.5 * sc_.end_s;
     std::vector<double> sum(keys.size(), 0.0);
     long n = 0;
@@ -400,11 +422,49 @@ class Runner {
       ++n;
     }
     io::JsonValue::Object o{{"window_s", io::JsonValue::Array{t0, sc_.end_s}}, {"rows", static_cast<std::int64_t>(n)}};
-    for (std::size_t k = 0; k < keys.size(); ++k) o.emplace_back(keys[k].first, n ? sum[k] / static_cast<double>(n) : 0.0);
-    o.emplace_back("mass_flow_kg_s", last_t > first_t ? (last_kg - first_kg) / (last_t - first_t) : 0.0);
+    steady_.clear();
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      steady_[keys[k].first] = n ? sum[k] / static_cast<double>(n) : 0.0;
+      o.emplace_back(keys[k].first, steady_[keys[k].first]);
+    }
+    steady_["mass_flow_kg_s"] = last_t > first_t ? (last_kg - first_kg) / (last_t - first_t) : 0.0;
+    o.emplace_back("mass_flow_kg_s", steady_["mass_flow_kg_s"]);
     o.emplace_back("drive_tripped", drive_out_.tripped);
     o.emplace_back("limiter_broken", train_->limiter_broken());
     return o;
+  }
+
+  // The CEMA 350 and ISO 7119 hand calculations for this screw and material,
+  // at the measured steady fill level and speed and at the CEMA loading class,
+  // beside the simulated figures (needs machine_summary() first).
+  io::JsonValue estimates_summary() const {
+    if (!sc_.screw || steady_.empty()) return nullptr;
+    const ScrewGeometry& g = sc_.screw->geometry;
+    const BulkMaterial& b = sc_.estimates;
+    const double rpm = steady_.at("shaft_speed_rpm"), w = rpm * 2 * std::numbers::pi / 60;
+    const double cls = cema_loading_fraction(b.loading_class);
+    return io::JsonValue::Object{
+        {"geometry", geometry_json(g)},
+        {"geometry_source", sc_.screw->source},
+        {"inputs", io::JsonValue::Object{{"bulk_density_kg_m3", b.bulk_density_kg_m3},
+                                         {"loading_class", b.loading_class},
+                                         {"material_factor", b.material_factor},
+                                         {"progress_resistance", b.progress_resistance},
+                                         {"hanger_bearing_factor", b.hanger_bearing_factor},
+                                         {"flight_factor", b.flight_factor},
+                                         {"paddle_factor", b.paddle_factor},
+                                         {"overload_factor", b.overload_factor},
+                                         {"drive_efficiency", b.drive_efficiency}}},
+        {"simulated", io::JsonValue::Object{{"speed_rpm", rpm},
+                                            {"fill_level", steady_.at("fill_level")},
+                                            {"holdup_kg", steady_.at("holdup_kg")},
+                                            {"mass_flow_kg_s", steady_.at("mass_flow_kg_s")},
+                                            // the particles' torque on the screw, reversed, times its speed
+                                            {"material_power_W", -steady_.at("shaft_torque_dem_Nm") * w},
+                                            {"shaft_power_W", steady_.at("shaft_torque_Nm") * w},
+                                            {"mechanical_power_W", steady_.at("mechanical_power_W")}}},
+        {"at_measured_fill", estimates_json(screw_estimates(g, b, rpm, steady_.at("fill_level")))},
+        {"at_loading_class", estimates_json(screw_estimates(g, b, rpm, cls))}};
   }
 
   void make_machine() {
@@ -468,6 +528,10 @@ class Runner {
   }
   std::vector<double> last_outlet_kg_;
   double last_row_time_s_ = 0;
+  std::vector<LoadCell> load_cells_;   // per outlet
+  std::vector<SeriesColumn> cols_;
+  RowContext row_;
+  std::map<std::string, double> steady_;   // window means of machine_summary()
 };
 
 }  // namespace

@@ -18,6 +18,7 @@
 
 #include "dem/contact/registry.hpp"
 #include "dem/trimesh.hpp"
+#include "geometry/inspect.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/screw.hpp"
 
@@ -25,6 +26,9 @@ namespace augur::app {
 namespace {
 
 using augur::Vec3;
+
+constexpr double kDefaultSolidFraction = 0.6;   // bulk density / density when not given (loose random packing)
+constexpr double kDefaultLoadCellTau_s = 0.1;   // outlet load-cell filter time constant when not given
 
 // Where values come from: the file, and the keys replaced on the command line.
 struct Source {
@@ -364,6 +368,7 @@ struct MeshOrigin {
   std::size_t wall;
   int line;
   std::string what;
+  std::optional<geometry::ScrewParams> screw;  // type: screw
 };
 
 void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_dir, std::vector<MeshOrigin>& meshes) {
@@ -393,6 +398,7 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
       continue;
     }
     dem::Wall wall;
+    std::optional<geometry::ScrewParams> screw;
     if (type == "plane") {
       wall = dem::Wall::plane(name, w.vec3("point_m", {}, true), w.direction("normal", {}, true), mat);
     } else if (type == "cylinder") {
@@ -427,8 +433,8 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
       }
       auto mesh = std::make_shared<dem::TriMesh>();
       try {
-        *mesh = type == "screw" ? geometry::make_screw(geometry::screw_params_from_map(kv))
-                                : geometry::make_housing(geometry::housing_params_from_map(kv));
+        if (type == "screw") screw = geometry::screw_params_from_map(kv);
+        *mesh = screw ? geometry::make_screw(*screw) : geometry::make_housing(geometry::housing_params_from_map(kv));
       } catch (const std::exception& e) {
         w.fail("params", std::string("valid ") + type + " parameters: " + e.what());
       }
@@ -470,7 +476,7 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
     wall.motion = read_motion(w);
     w.finish();
     if (wall.kind == dem::Wall::Kind::mesh)
-      meshes.push_back({model.walls.size(), w.line(), type == "mesh" ? w.str("file", "") : type + " parameters"});
+      meshes.push_back({model.walls.size(), w.line(), type == "mesh" ? w.str("file", "") : type + " parameters", screw});
     model.walls.push_back(std::move(wall));
   }
 }
@@ -789,6 +795,86 @@ void read_machine(Obj& root, Scenario& sc) {
   mo.finish();
   sc.machine = ms;
 }
+
+Vec3 region_centre(const dem::Region& r) {
+  return r.kind == dem::Region::Kind::box ? 0.5 * (r.lo + r.hi) : r.base_center + 0.5 * r.height * r.axis;
+}
+
+// The driven screw: its swept cylinder about the shaft axis (from the mesh's
+// vertices), its shaft diameter and pitch (the parameters of a type: screw
+// wall, or the inspection of a mesh file); then the estimates: section.
+void read_screw(Obj& root, Scenario& sc, const std::vector<MeshOrigin>& meshes) {
+  const MeshOrigin* mo = nullptr;
+  if (sc.machine)
+    for (const MeshOrigin& m : meshes)
+      if (m.wall == sc.machine->coupling.wall) mo = &m;
+  if (mo) {
+    const dem::TriMesh& tm = *sc.model.walls[mo->wall].mesh;
+    const Vec3 p = sc.machine->coupling.axis_point_m, a = sc.machine->coupling.axis;
+    // axial extent and outer radius about the shaft axis
+    double lo = 1e300, hi = -1e300, r2 = 0;
+    for (const Vec3& v : tm.vertices()) {
+      const double s = dot(v - p, a);
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+      r2 = std::max(r2, norm2(v - p - s * a));
+    }
+    ScrewSpec spec;
+    double d = 0, pitch = 0;
+    if (mo->screw) {
+      const geometry::ScrewParams& sp = *mo->screw;
+      d = sp.shaft_diameter_m;
+      // variable pitch: the mean over the length
+      constexpr int kSamples = 64;
+      if (sp.pitch_schedule.empty())
+        pitch = sp.pitch_m;
+      else
+        for (int k = 0; k < kSamples; ++k) pitch += sp.pitch_at((k + 0.5) / kSamples * sp.length_m) / kSamples;
+      spec.source = "params";
+    } else {
+      geometry::InspectOptions io;
+      io.axis = geometry::Axis{p, a};
+      const geometry::MeshReport rep = geometry::inspect(tm, io);
+      if (rep.screw.is_screw) {
+        d = rep.screw.shaft_diameter_m;
+        pitch = rep.screw.pitch_m;
+      }
+      spec.source = "inspection";
+    }
+    if (pitch > 0 && hi > lo) {
+      spec.swept = {p + lo * a, a, std::sqrt(r2), hi - lo, 0.5 * d};
+      // conveying direction: towards the first outlet; incline: above the horizontal
+      Vec3 dir = a;
+      if (!sc.model.outlets.empty() && dot(region_centre(sc.model.outlets[0].region) - (p + 0.5 * (lo + hi) * a), a) < 0)
+        dir = -1.0 * a;
+      const double g = norm(sc.model.gravity_m_s2);
+      const double up = g > 0 ? -dot(dir, sc.model.gravity_m_s2) / g : 0.0;
+      spec.geometry = {2 * std::sqrt(r2), d, pitch, hi - lo, std::asin(std::clamp(up, -1.0, 1.0)) + 0.0};  // + 0: no -0
+      sc.screw = spec;
+    }
+  }
+  BulkMaterial& b = sc.estimates;
+  // the conveyed material: the first inlet's, else the first fill's
+  const int mat = !sc.model.inlets.empty() ? sc.model.inlets[0].material : sc.fills.empty() ? 0 : sc.fills[0].material;
+  b.bulk_density_kg_m3 = sc.bulk_density_kg_m3[static_cast<std::size_t>(mat)];
+  if (sc.machine) b.drive_efficiency = sc.machine->train.gear.efficiency_rated;
+  if (!root.has("estimates")) return;
+  if (!sc.screw)
+    root.fail("estimates", "no estimates: section, or a machine whose shaft wall is a screw (type: screw, or a mesh file "
+                           "that `augur mesh inspect` reads as a screw about the shaft axis)");
+  Obj e = root.child("estimates", false);
+  b.bulk_density_kg_m3 = e.num("bulk_density_kg_m3", b.bulk_density_kg_m3, "a bulk density > 0 (kg/m^3)", positive);
+  b.loading_class = e.choice("loading_class", b.loading_class, {"15", "30A", "30B", "45", "95"});
+  b.material_factor = e.num("material_factor", b.material_factor, "the CEMA material factor F_m > 0", positive);
+  b.progress_resistance = e.num("progress_resistance", b.progress_resistance, "the ISO 7119 progress resistance lambda > 0", positive);
+  b.hanger_bearing_factor = e.num("hanger_bearing_factor", b.hanger_bearing_factor, "the CEMA hanger bearing factor F_b > 0", positive);
+  b.flight_factor = e.num("flight_factor", b.flight_factor, "the CEMA flight factor F_f > 0", positive);
+  b.paddle_factor = e.num("paddle_factor", b.paddle_factor, "the CEMA paddle factor F_p > 0", positive);
+  b.diameter_factor = e.num("diameter_factor", b.diameter_factor, "the CEMA diameter factor F_d > 0", positive);
+  b.overload_factor = e.num("overload_factor", b.overload_factor, "the CEMA overload factor F_o >= 1", [](double x) { return x >= 1; });
+  b.drive_efficiency = e.num("drive_efficiency", b.drive_efficiency, "a drive efficiency in (0, 1]", [](double x) { return x > 0 && x <= 1; });
+  e.finish();
+}
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
@@ -841,6 +927,10 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
       mat.youngs_modulus_Pa = o.num("youngs_modulus_Pa", "a Young's modulus > 0 (Pa)", positive);
       mat.poisson_ratio = o.num("poisson_ratio", "a Poisson ratio in (-1, 0.5)", [](double v) { return v > -1 && v < 0.5; });
       mat.density_kg_m3 = o.num("density_kg_m3", "a density > 0 (kg/m^3)", positive);
+      // bulk density of a heap of these particles (hold-up, fill level, estimates): default a loose random packing
+      sc.bulk_density_kg_m3.push_back(o.num("bulk_density_kg_m3", kDefaultSolidFraction * mat.density_kg_m3,
+                                            "a bulk density in (0, density_kg_m3] (kg/m^3)",
+                                            [&](double b) { return b > 0 && b <= mat.density_kg_m3; }));
       o.finish();
       m.materials.add(mat);
     }
@@ -943,6 +1033,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     if (!valid_name(out.name)) o.fail("name", kNameRule);
     if (!names.insert(out.name).second) o.fail("name", "a name not used before");
     out.region = read_region(o, "region");
+    sc.load_cell_tau_s.push_back(o.num("load_cell_tau_s", kDefaultLoadCellTau_s, "a load-cell time constant > 0 (s)", positive));
     o.finish();
     m.outlets.push_back(std::move(out));
   }
@@ -1010,6 +1101,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   }
 
   read_machine(root, sc);
+  read_screw(root, sc, meshes);
 
   // output
   {

@@ -13,6 +13,8 @@
 
 #include <optional>
 
+#include "app/estimates.hpp"
+#include "app/sensors.hpp"
 #include "coupling/shaft_coupling.hpp"
 #include "dem/model.hpp"
 #include "machine/drive.hpp"
@@ -45,6 +47,13 @@ struct MachineSpec {
   machine::DriveParams motor;      // induction and dc (machine/drive.hpp)
 };
 
+// The driven screw (a machine whose shaft wall is a screw): hold-up sensor and hand estimates.
+struct ScrewSpec {
+  SweptCylinder swept;       // about the shaft axis, from the mesh's vertices
+  ScrewGeometry geometry;    // D and L of the swept cylinder; d and pitch from the parameters or mesh inspection
+  std::string source;        // "params" (type: screw) or "inspection" (a mesh file)
+};
+
 struct Scenario {
   std::string path;        // file as given (messages)
   std::string text;        // the YAML text after --set overrides (stored in the output)
@@ -58,6 +67,10 @@ struct Scenario {
   double series_interval_s = 0;       // time-series rows
   StepBound step_bound;
   std::optional<MachineSpec> machine;  // a motor-driven shaft coupled to one wall
+  std::vector<double> bulk_density_kg_m3;  // per material (default 0.6 x density_kg_m3)
+  std::vector<double> load_cell_tau_s;     // per outlet: load-cell filter time constant
+  std::optional<ScrewSpec> screw;          // with a machine turning a screw
+  BulkMaterial estimates;                  // the estimates: section (with a screw)
 };
 
 // Reads and validates a scenario.  `overrides` are "key.path=value" strings

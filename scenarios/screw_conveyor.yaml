@@ -10,7 +10,7 @@ time:
   rayleigh_fraction: 0.2
 contact: {normal: hertz, damping: restitution, tangential: mindlin, rolling: cdt}
 materials:
-  - {name: grains, youngs_modulus_Pa: 5.0e6, poisson_ratio: 0.3, density_kg_m3: 1000}
+  - {name: grains, youngs_modulus_Pa: 5.0e6, poisson_ratio: 0.3, density_kg_m3: 1000, bulk_density_kg_m3: 600}
   - {name: steel, youngs_modulus_Pa: 5.0e6, poisson_ratio: 0.3, density_kg_m3: 7800}
 interactions:
   default: {friction: 0.5, rolling_friction: 0.05, restitution: 0.5}
@@ -51,6 +51,10 @@ inlets:
 outlets:
   - name: discharge
     region: {box: {lo_m: [0.14, -0.06, -0.08], hi_m: [0.26, 0.06, -0.045]}}
+estimates:                      # CEMA 350 / ISO 7119 hand calculation beside the run (summary.json)
+  loading_class: 30A            # CEMA trough loading (%)
+  material_factor: 1.0          # CEMA F_m
+  progress_resistance: 2.0      # ISO 7119 lambda
 output:
   snapshot_interval_s: 0.05
   series_interval_s: 0.005
