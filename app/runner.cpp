@@ -60,7 +60,8 @@ std::string clock_text(double s) {
 class Runner {
  public:
   Runner(const Scenario& sc, const RunOptions& opt, fs::path dir) : sc_(sc), opt_(opt), dir_(std::move(dir)) {
-    for (double tau : sc_.load_cell_tau_s) load_cells_.emplace_back(tau);
+    for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
+      load_cells_.emplace_back(k < sc_.load_cell_tau_s.size() ? sc_.load_cell_tau_s[k] : kDefaultLoadCellTau_s);
   }
 
   int start() {

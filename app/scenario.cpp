@@ -28,7 +28,6 @@ namespace {
 using augur::Vec3;
 
 constexpr double kDefaultSolidFraction = 0.6;   // bulk density / density when not given (loose random packing)
-constexpr double kDefaultLoadCellTau_s = 0.1;   // outlet load-cell filter time constant when not given
 
 // Where values come from: the file, and the keys replaced on the command line.
 struct Source {

@@ -21,6 +21,8 @@
 
 namespace augur::app {
 
+constexpr double kDefaultLoadCellTau_s = 0.1;  // outlet load-cell time constant when the scenario gives none
+
 class LoadCell {
  public:
   explicit LoadCell(double tau_s) : tau_s_(tau_s) {}

@@ -6,7 +6,8 @@ usage: /usr/bin/python3 scripts/plot_run.py RUN_DIR [-o OUT.png]
 Panels (each only when its columns exist): energies, potential energy, contact
 counts, particle count, mass ledger (mass present = inserted - discharged - lost
 when no mass_present_kg column), discharged mass and mass flow per outlet
-("outlet.<name>.*"), one force and one torque panel per wall ("<wall>.force_*",
+("outlet.<name>.*", the load cell's reading beside the raw flow), the screw's hold-up
+and fill level, one force and one torque panel per wall ("<wall>.force_*",
 "<wall>.torque_*"), and the remaining columns grouped by unit.  Units come from the `unit`
 attributes in run.h5 when h5py can read it, else from the name suffix.
 """
@@ -95,6 +96,8 @@ def main():
     for o in outlets:
         take(f"{o} discharged", [n for n in names if n.startswith(o + ".") and n.endswith("_kg")])
         take(f"{o} mass flow", [n for n in names if n.startswith(o + ".") and n.endswith("_kg_s")])
+    take("Screw hold-up", [n for n in names if n == "holdup_kg"])
+    take("Screw fill level", [n for n in names if n == "fill_level"], "1")
     walls = []
     for n in names:
         m = re.match(r"^(.+)\.(force|torque)", n)
