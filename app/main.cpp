@@ -3,6 +3,7 @@
 // 130 interrupted (checkpoint written; continue with --resume).
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 #include <exception>
 #include <string>
 #include <vector>
@@ -169,6 +170,13 @@ int cmd_check(const std::vector<std::string>& a) {
       std::printf("; torsional coupling, omega_c K dt = %.3g (limit 0.2)\n", ms.coupling_omega_dt);
     else
       std::printf("; rigid coupling\n");
+  }
+  if (sc.screw) {
+    const augur::app::ScrewGeometry& g = sc.screw->geometry;
+    std::printf("  screw (%s): outer diameter %.4g m, shaft %.4g m, pitch %.4g m, length %.4g m, incline %.3g deg; "
+                "hold-up and fill level in the time series, CEMA / ISO 7119 estimates in summary.json\n",
+                sc.screw->source.c_str(), g.outer_diameter_m, g.shaft_diameter_m, g.pitch_m, g.length_m,
+                g.incline_rad * 180 / std::numbers::pi);
   }
   return kExitOk;
 }
