@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "app/estimates.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "app/transient.hpp"
@@ -325,10 +326,35 @@ std::pair<double, double> mean_peak(const io::SeriesTable& t, const char* name, 
 }
 
 // ---- CEMA / ISO 7119 hand calculation ---------------------------------------------------
-// The integrator wires app/estimates.hpp here: screw_estimates(geometry, material, rpm, fill)
-// for the scenario's screw at the target speed; its power and torque go beside the simulated
-// requirement in size.json ("hand_calculation") and size.md.  Until then: null.
-io::JsonValue hand_calculation(const Scenario& /*sc*/, double /*screw_rpm*/) { return nullptr; }
+// app/estimates.hpp for the scenario's screw at the target speed: at the fill level the steady
+// run measured and at the CEMA loading class of the scenario's estimates: section.
+struct HandCalculation {
+  bool available = false;
+  ScrewEstimates measured_fill, loading_class;
+};
+HandCalculation hand_calculation(const Scenario& sc, double screw_rpm, double measured_fill) {
+  if (!sc.screw) return {};
+  const ScrewGeometry& g = sc.screw->geometry;
+  return {true, screw_estimates(g, sc.estimates, screw_rpm, measured_fill),
+          screw_estimates(g, sc.estimates, screw_rpm, cema_loading_fraction(sc.estimates.loading_class))};
+}
+io::JsonValue hand_calculation_json(const HandCalculation& h) {
+  if (!h.available) return nullptr;
+  return io::JsonValue::Object{{"at_measured_fill", estimates_json(h.measured_fill)},
+                               {"at_loading_class", estimates_json(h.loading_class)}};
+}
+std::string hand_calculation_md(const HandCalculation& h, const std::string& loading_class) {
+  if (!h.available) return "No screw on the driven shaft: no hand calculation.\n\n";
+  std::string md = "| | fill | capacity (kg/s) | CEMA shaft power (W) | CEMA motor power (W) | ISO 7119 power (W) |\n|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (const auto& [label, e] : {std::pair{std::string("measured fill"), &h.measured_fill},
+                                 std::pair{"CEMA class " + loading_class, &h.loading_class}}) {
+    std::snprintf(buf, sizeof buf, "| %s | %.3g | %.4g | %.4g | %.4g | %.4g |\n", label.c_str(), e->fill, e->mass_flow_kg_s,
+                  e->cema.shaft_W, e->cema.motor_W, e->iso.total_W);
+    md += buf;
+  }
+  return md + "\n";
+}
 // ------------------------------------------------------------------------------------------
 
 }  // namespace
@@ -405,6 +431,8 @@ int size_command(const std::vector<std::string>& a) {
   req.peak_torque_Nm = peak_T;
   req.breakaway_torque_Nm = steady.transient.breakaway_torque_Nm;
   const double w = rpm * std::numbers::pi / 30;
+  const HandCalculation hand =
+      hand_calculation(sc, rpm, sc.screw ? mean_peak(steady.series, "fill_level", 0.5 * sc.end_s).first : 0.0);
 
   // 2. selection
   const SizeChoice choice = select_motor(motors, req, rules);
@@ -426,7 +454,7 @@ int size_command(const std::vector<std::string>& a) {
                                                                {"breakdown_margin", rules.breakdown_margin},
                                                                {"max_speed_error", rules.max_speed_error}}},
                                {"requirement", requirement},
-                               {"hand_calculation", hand_calculation(sc, rpm)},
+                               {"hand_calculation", hand_calculation_json(hand)},
                                {"considered", considered}};
   std::printf("requirement at the screw shaft (%.4g rpm, ideal speed source, %s/steady):\n"
               "  torque  mean %.4g N m, peak %.4g N m, breakaway %.4g N m (full conveyor from rest)\n"
@@ -442,7 +470,7 @@ int size_command(const std::vector<std::string>& a) {
                 rpm, 0.5 * sc.end_s, sc.end_s, req.mean_torque_Nm, req.mean_torque_Nm * w, req.peak_torque_Nm,
                 req.peak_torque_Nm * w, req.breakaway_torque_Nm);
   md += buf;
-  md += "## Hand calculation (CEMA / ISO 7119)\n\n(not wired yet: app/estimates.hpp)\n\n";
+  md += "## Hand calculation (CEMA 350 / ISO 7119, app/estimates.hpp)\n\n" + hand_calculation_md(hand, sc.estimates.loading_class);
   if (!choice.found) {
     report.emplace_back("chosen", nullptr);
     io::write_json(fs::path(out) / "size.json", report);
