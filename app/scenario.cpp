@@ -958,7 +958,9 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
   if (ms.train.coupling.compliant) {
     constexpr double kMaxOmegaDt = 0.2;
     const double N = ms.train.gear.ratio, Jr = ms.train.rotor_inertia_kg_m2 + machine::gearbox_reflected_inertia_kg_m2(ms.train.gear);
-    const double wc = machine::coupling_natural_frequency_rad_s(ms.train.coupling, N * N * Jr, ms.train.screw_inertia_kg_m2);
+    // an ideal speed source holds the rotor: the mode is then the screw's on the spring alone
+    const double Jr_out = ms.drive == "speed" ? std::numeric_limits<double>::infinity() : N * N * Jr;
+    const double wc = machine::coupling_natural_frequency_rad_s(ms.train.coupling, Jr_out, ms.train.screw_inertia_kg_m2);
     const double span = ms.coupling.interval_steps * m.dt_s;
     ms.coupling_omega_dt = wc * span;
     if (ms.coupling_omega_dt > kMaxOmegaDt) {
@@ -966,7 +968,7 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
       const double stiff_ok = ms.train.coupling.stiffness_Nm_rad * std::pow(kMaxOmegaDt / ms.coupling_omega_dt, 2);
       c.fail(c.has("interval_steps") ? "interval_steps" : "stiffness_Nm_rad",
              "an exchange interval short against the torsional mode: omega_c K dt = " + sci3(ms.coupling_omega_dt) + " > " +
-                 sci3(kMaxOmegaDt) + " (omega_c = sqrt(k (1/J_s + 1/(N^2 J_r))) = " + sci3(wc) + " rad/s, K dt = " + sci3(span) +
+                 sci3(kMaxOmegaDt) + (ms.drive == "speed" ? " (omega_c = sqrt(k / J_s), the speed source holding the rotor, = " : " (omega_c = sqrt(k (1/J_s + 1/(N^2 J_r))) = ") + sci3(wc) + " rad/s, K dt = " + sci3(span) +
                  " s); " + (k_ok >= 1 ? "lower interval_steps to " + std::to_string(k_ok) + ", " : std::string()) +
                  "lower stiffness_Nm_rad to " + sci3(stiff_ok) + ", or use type: rigid");
     }

@@ -62,6 +62,7 @@ Variants make_variants(const std::string& path, double end_s, double feed_factor
     }
   if (!found) throw std::runtime_error(path + ": machine.shaft.wall '" + v.wall + "' is not among the walls");
   doc.remove("machine");
+  doc.remove("estimates");  // the hand estimates need the machine's screw
   v.prescribed = YAML::Dump(doc);
   return v;
 }

@@ -53,7 +53,7 @@ double coupling_energy_J(const TorsionalCoupling& c, const TorqueLimiterState& s
 }
 
 double coupling_natural_frequency_rad_s(const TorsionalCoupling& c, double Ja, double Jb) {
-  return std::sqrt(c.stiffness_Nm_rad * (Ja + Jb) / (Ja * Jb));
+  return std::sqrt(c.stiffness_Nm_rad * (1 / Ja + 1 / Jb));  // Ja = inf: a held side
 }
 
 double limit_rigid_torque_Nm(const TorqueLimiter& l, TorqueLimiterState& st, double T) {

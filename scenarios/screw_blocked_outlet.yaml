@@ -55,7 +55,7 @@ machine:
     inertia_kg_m2: 6.4e-3       # 32 x that of screw_conveyor.yaml (twice the size, same steel)
     bearing: {coulomb_Nm: 0.02, viscous_Nm_s: 1.0e-3}
   gearbox: {ratio: 14, efficiency: 0.94}   # 1350 rpm motor -> 96 rpm screw
-  coupling: {stiffness_Nm_rad: 800, damping_Nm_s_rad: 0.4, interval_steps: 10,
+  coupling: {stiffness_Nm_rad: 800, damping_Nm_s_rad: 0.4, interval_steps: 2,
              limiter: {type: shear_pin, limit_Nm: 1.4}}
   drive:
     type: induction

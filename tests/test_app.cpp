@@ -195,7 +195,7 @@ TEST(ScenarioLoader, BadMachineInputsGiveOneClearMessage) {
       {"dc motor without its torque constant", kSpeedDrive, "drive: {type: dc, voltage_V: 12, resistance_ohm: 2}",
        R"(machine\.drive\.torque_constant_Nm_A: \(nothing\); expected a number \(required\))"},
       {"coupling too stiff for the interval", "stiffness_Nm_rad: 1.0,", "stiffness_Nm_rad: 1000.0,",
-       R"(^case\.yaml:\d+: machine\.coupling\.interval_steps: '10'; expected an exchange interval short against the torsional mode: omega_c K dt = 1\.6\d* > 0\.2 .*; lower interval_steps to 1, lower stiffness_Nm_rad to 15\.\d*, or use type: rigid)"},
+       R"(^case\.yaml:\d+: machine\.coupling\.interval_steps: '10'; expected an exchange interval short against the torsional mode: omega_c K dt = 1\.5\d* > 0\.2 .*; lower interval_steps to 1, lower stiffness_Nm_rad to 16\.\d*, or use type: rigid)"},
       {"rigid coupling with a stiffness", "coupling: {stiffness_Nm_rad", "coupling: {type: rigid, stiffness_Nm_rad",
        R"(machine\.coupling\.stiffness_Nm_rad: '1\.0'; expected no torsional parameters with type: rigid)"},
       {"inertia and density", "inertia_kg_m2: 1.0e-5}", "inertia_kg_m2: 1.0e-5, density_kg_m3: 7800}",

@@ -242,7 +242,8 @@ TEST(EnergyBalance, InductionMotorDrivenDrumClosesWithinOnePercent) {
   EXPECT_GT(out["motor_loss_J"].as<double>(), 0.1 * in);
   EXPECT_GT(dem, 0.02 * in) << "the contacts take a part the bound resolves";
   EXPECT_LT(std::fabs(residual), 0.01 * in) << "in " << in << " residual " << residual;
-  EXPECT_NEAR(b["relative_residual"].as<double>(), residual / in, 1e-12);
+  const double scale = std::max(std::fabs(in), std::fabs(b["total_out_J"].as<double>()));  // the documented definition
+  EXPECT_NEAR(b["relative_residual"].as<double>(), residual / scale, 1e-12);
   // the DEM side alone, from the series
   auto change = [&](const char* name) {
     const std::size_t i = t.column(name);

@@ -234,7 +234,16 @@ TEST(SizeCommand, ShortRunChoosesTheSmallestMotorAndReportsItsStart) {
   const YAML::Node j = YAML::LoadFile((d / "size.json").string());
   EXPECT_GT(j["requirement"]["mean_torque_Nm"].as<double>(), 0);
   EXPECT_GT(j["requirement"]["breakaway_torque_Nm"].as<double>(), 0);
-  EXPECT_TRUE(j["hand_calculation"].IsNull());
+  // the CEMA / ISO 7119 hand calculation at the steady run's fill and at the loading class (30A)
+  const YAML::Node hand = j["hand_calculation"];
+  ASSERT_TRUE(hand.IsMap());
+  const YAML::Node hm = hand["at_measured_fill"], hc = hand["at_loading_class"];
+  EXPECT_DOUBLE_EQ(hc["fill_level"].as<double>(), 0.30);
+  EXPECT_GT(hm["fill_level"].as<double>(), 0);
+  EXPECT_NEAR(hm["speed_rpm"].as<double>(), j["requirement"]["screw_speed_rpm"].as<double>(), 1e-9);
+  EXPECT_NEAR(hc["mass_flow_kg_s"].as<double>() / hm["mass_flow_kg_s"].as<double>(),
+              hc["fill_level"].as<double>() / hm["fill_level"].as<double>(), 1e-9);  // capacity ∝ fill
+  EXPECT_GT(hc["iso7119"]["shaft_power_W"].as<double>(), hc["iso7119"]["no_load_power_W"].as<double>());
   EXPECT_DOUBLE_EQ(j["chosen"]["power_kW"].as<double>(), 0.37);  // a few W of load: the smallest
   EXPECT_EQ(j["chosen"]["poles"].as<int>(), 4);
   EXPECT_DOUBLE_EQ(j["chosen"]["gear_ratio"].as<double>(), 14);  // 1380 rpm to 96 rpm: 14.3 -> 14

@@ -101,18 +101,18 @@ TEST(Transient, SeriesWithoutMachineColumnsIsRefused) {
 }
 
 // A no-load DOL start of the 15 W motor of scenarios/screw_startup_dol.yaml (one grain in the
-// trough, bearings and gear losses off, a stiff coupling).  The train is then one inertia,
+// trough, bearings and gear losses off, a rigid coupling).  The train is then one inertia,
 // J = J_rotor + J_screw/N², and the time to 95 % speed is t = ∫ J dω/T(ω) from 0 to 0.95 ω_ref
 // with T(ω) the fitted circuit's torque (quasi-static, as the drive model).  The peak current
 // is the circuit's locked-rotor current (the first row after switch-on).
-// Tolerances: 2 % on the time (series rows every 0.22 ms of a 38 ms start: 0.6 %; the stiff
-// coupling's lag 1/ω_n ~ 0.3 ms: 0.8 %; measured 0.4 %); 1 % on the current (the first row is ≤ 0.2 ms in).
+// Tolerances: 2 % on the time (series rows every 0.22 ms of a 38 ms start: 0.6 %; the staggered
+// exchange every interval_steps: < 0.5 %); 1 % on the current (the first row is ≤ 0.2 ms in).
 TEST(Transient, NoLoadDirectOnLineStartMatchesTheTorqueIntegral) {
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_startup_dol.yaml";
   const augur::app::Scenario sc = augur::app::load_scenario(
       file, {"time.end_s=0.1", "fill[0].mass_kg=0.0015", "inlets[0].start_s=10", "machine.drive.start_s=0.01",
              "machine.shaft.bearing.enabled=false", "machine.gearbox.efficiency=1",
-             "machine.coupling.stiffness_Nm_rad=1.0e5", "machine.coupling.damping_Nm_s_rad=5",
+             "machine.coupling={type: rigid, interval_steps: 2}",
              "output.series_interval_s=0.0002", "output.snapshot_interval_s=0"});
   const fs::path dir = fs::temp_directory_path() / ("augur_test_transient_" + std::to_string(::getpid()));
   fs::remove_all(dir);
