@@ -49,15 +49,12 @@ struct SignalGuard {
   }
 };
 
-std::string clock_text(double s) {
-  if (!std::isfinite(s) || s < 0) return "--:--";
-  const long t = std::lround(s);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  return buf;
-}
-
 // --- the run ------------------------------------------------------------------
+
+// Series rows are buffered (each flush reopens run.h5 and extends every column) and
+// written at least every kFlushWall_s of wall time, at checkpoints and at the end.
+constexpr io::OutputOptions kOutput{.flush_rows = 256};
+constexpr double kFlushWall_s = 1.0;
 
 class Runner {
  public:
@@ -89,7 +86,7 @@ class Runner {
     io::write_file_atomic(dir_ / "scenario.yaml", sc_.text);
     io::write_file_atomic(dir_ / "source_path.txt", fs::absolute(sc_.path).string());
     make_columns();
-    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, column_names()));
+    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, column_names(), kOutput));
     last_outlet_kg_.assign(sc_.model.outlets.size(), 0.0);
     last_row_time_s_ = 0;
     record(true);
@@ -118,7 +115,7 @@ class Runner {
     const std::size_t c0 = nrun + nmach;
     for (std::size_t k = 0; k < nout; ++k) load_cells_[k].load(extra[c0 + 2 * k], extra[c0 + 2 * k + 1]);
     make_columns();
-    out_.emplace(io::RunOutput::reopen(dir_, s.step));
+    out_.emplace(io::RunOutput::reopen(dir_, s.step, kOutput));
     std::fprintf(stderr, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(),
                  static_cast<long long>(s.step), s.time_s);
     return loop();
@@ -133,7 +130,7 @@ class Runner {
     const std::int64_t every_snap = sc_.snapshot_interval_s > 0 ? std::max<std::int64_t>(1, std::llround(sc_.snapshot_interval_s / dt)) : 0;
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    auto last_progress = t0, last_checkpoint = t0;
+    auto last_progress = t0, last_checkpoint = t0, last_flush = t0;
     const std::int64_t step0 = sim_->state().step;
     double particle_steps = 0;
     const bool tty = isatty(STDERR_FILENO);
@@ -164,6 +161,10 @@ class Runner {
       if (g_signal.load() != 0 || asked) {
         if (!last) status = kExitInterrupted;
         break;
+      }
+      if (std::chrono::duration<double>(now - last_flush).count() > kFlushWall_s) {
+        last_flush = now;
+        out_->flush();
       }
       if (opt_.checkpoint_interval_s > 0 && std::chrono::duration<double>(now - last_checkpoint).count() > opt_.checkpoint_interval_s) {
         last_checkpoint = now;
@@ -644,6 +645,14 @@ class Runner {
 };
 
 }  // namespace
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
 
 int run_scenario(const Scenario& sc, const RunOptions& opt) {
   Runner r(sc, opt, opt.out_dir);

@@ -32,6 +32,9 @@ struct RunOptions {
 };
 
 // Runs a scenario from the start; returns an exit code.  Throws ScenarioError on bad input.
+// h:mm:ss of a duration in seconds ("--:--" when not finite or negative): progress lines and ETAs
+std::string clock_text(double s);
+
 int run_scenario(const Scenario& sc, const RunOptions& opt);
 // Continues the run in dir from its checkpoint (threads default to the saved count when opt.threads <= 0).
 int resume_run(const std::string& dir, RunOptions opt);

@@ -108,14 +108,6 @@ struct SweepSignals {
   }
 };
 
-std::string clock_text(double s) {
-  if (!std::isfinite(s) || s < 0) return "--:--";
-  const long t = std::lround(s);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  return buf;
-}
-
 struct Case {
   std::vector<std::string> values;  // one per axis
   fs::path dir;
