@@ -1,16 +1,17 @@
-# Start-up of a full screw conveyor, direct-on-line.
+# Start-up of a full screw conveyor, direct-on-line: the README's demo.
 # The screw of screw_conveyor.yaml at twice the size (D = 120 mm, shaft 48 mm, pitch 120 mm,
 # 0.48 m U-trough with hopper), filled with sand-like 10 mm grains (2500 kg/m^3) to above its
-# axis, driven by a small 4-pole three-phase motor (15 W, 230 V, from its nameplate) through
-# a 14:1 gearbox: the running load is about a third of the motor's rating, the breakaway of
-# the full trough a real fraction of its locked-rotor torque.
+# axis and fed from the hopper at 0.3 kg/s, driven by a small 4-pole three-phase motor (15 W,
+# 230 V, from its nameplate) through a 14:1 gearbox: the running load is about a third of the
+# motor's rating, the breakaway of the full trough a real fraction of its locked-rotor torque.
 # summary.json, machine.transient: breakaway torque, current peak, time to 95 % speed,
-# trip (docs/output_schema.md).  About 2 min on one core.
+# trip (docs/output_schema.md); machine: the steady means over 1.25-2.5 s.  About half a
+# minute on one core.
 augur: 1
 name: screw_startup_dol
 seed: 11
 time:
-  end_s: 0.8
+  end_s: 2.5
   rayleigh_fraction: 0.2
 contact: {normal: hertz, damping: restitution, tangential: mindlin, rolling: cdt}
 materials:
@@ -63,7 +64,7 @@ fill:
 inlets:
   - name: feed
     region: {box: {lo_m: [0.03, -0.03, 0.10], hi_m: [0.11, 0.03, 0.18]}}
-    mass_rate_kg_s: 0.1
+    mass_rate_kg_s: 0.3
     material: grains
     size: {uniform: {min_m: 0.009, max_m: 0.011}}
 outlets:
