@@ -82,6 +82,10 @@ inlets:
 outlets:
   - name: discharge
     region: {box: {lo_m: [0.30, -0.16, -0.30], hi_m: [0.52, 0.16, -0.15]}}
+estimates:                      # CEMA 350 material table: expanded perlite 10C36, loading 30B, F_m 0.6
+  loading_class: 30B
+  material_factor: 0.6
+  bulk_density_kg_m3: 120       # the paper's Table 2 (calibrated bulk density)
 output:
   snapshot_interval_s: 0.2
   series_interval_s: 0.01
