@@ -654,6 +654,13 @@ std::string clock_text(double s) {
   return buf;
 }
 
+std::string shipped_file(const std::string& rel) {
+#ifdef AUGUR_SOURCE_DIR
+  if (!fs::exists(rel)) return (fs::path(AUGUR_SOURCE_DIR) / rel).string();
+#endif
+  return rel;
+}
+
 int run_scenario(const Scenario& sc, const RunOptions& opt) {
   Runner r(sc, opt, opt.out_dir);
   return r.start();

@@ -32,6 +32,10 @@ struct RunOptions {
 };
 
 // Runs a scenario from the start; returns an exit code.  Throws ScenarioError on bad input.
+// A file shipped with Augur (assets/, scripts/): REL under the working directory when it
+// exists there, else the source tree's copy.
+std::string shipped_file(const std::string& rel);
+
 // h:mm:ss of a duration in seconds ("--:--" when not finite or negative): progress lines and ETAs
 std::string clock_text(double s);
 

@@ -241,7 +241,7 @@ Writes DIR/size.json and DIR/size.md and prints the result.
 
 options:
   --service-factor F   >= 1 (default 1.15)
-  --catalogue FILE     motor table (default assets/iec_motors.csv; columns in assets/README.md)
+  --catalogue FILE     motor table (default assets/iec_motors.csv, else the source tree's; columns in assets/README.md)
   --out DIR            output folder (default runs/<scenario name>_size)
   --rpm N              target screw speed (default: the scenario's drive: speed rpm, or the
                        motor's rated speed / gear ratio)
@@ -361,6 +361,7 @@ std::string hand_calculation_md(const HandCalculation& h, const std::string& loa
 
 int size_command(const std::vector<std::string>& a) {
   std::string scenario, out, catalogue = "assets/iec_motors.csv";
+  bool catalogue_given = false;
   std::vector<std::string> sets;
   SizeRules rules;
   double rpm = 0, ramp = -1;
@@ -380,6 +381,7 @@ int size_command(const std::vector<std::string>& a) {
       rules.start_margin = parse_number(arg, value(), 1.0);
     } else if (a[i] == "--catalogue") {
       catalogue = value();
+      catalogue_given = true;
     } else if (a[i] == "--out") {
       out = value();
     } else if (a[i] == "--rpm") {
@@ -401,6 +403,7 @@ int size_command(const std::vector<std::string>& a) {
     }
   }
   if (scenario.empty()) throw ScenarioError("augur size: give a scenario file: augur size SCENARIO.yaml (see augur size --help)");
+  if (!catalogue_given) catalogue = shipped_file(catalogue);  // the default: ./assets, else the source tree's
   const std::vector<CatalogueMotor> motors = read_motor_catalogue(catalogue);
   const Scenario sc = load_scenario(scenario, sets);
   if (!sc.machine)

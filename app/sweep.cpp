@@ -264,10 +264,7 @@ void write_table(const fs::path& out, const std::string& scenario, const std::ve
 
 // The plotting script: ./scripts/plot_sweep.py, else the one of the source tree.
 void make_plots(const fs::path& out) {
-  fs::path script = "scripts/plot_sweep.py";
-#ifdef AUGUR_SOURCE_DIR
-  if (!fs::exists(script)) script = fs::path(AUGUR_SOURCE_DIR) / "scripts/plot_sweep.py";
-#endif
+  const fs::path script = shipped_file("scripts/plot_sweep.py");
   const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out.string() + "'";
   if (!fs::exists(script) || !fs::exists("/usr/bin/python3")) {
     std::fprintf(stderr, "augur sweep: plots: run %s\n", cmd.c_str());
