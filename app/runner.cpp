@@ -410,7 +410,7 @@ class Runner {
                    static_cast<long long>(L.lost), L.lost_kg);
   }
 
-  // Steady-state means of the drive's series over the second half of the run,
+  // Steady-state means of the drive's series over the steady window (time.steady_from_s),
   // read back from series.csv (so a resumed run gives the same figures).
   io::JsonValue machine_summary() {
     if (!coupling_) return nullptr;
@@ -425,7 +425,7 @@ class Runner {
       keys.emplace_back("holdup_kg", "holdup_kg");
       keys.emplace_back("fill_level", "fill_level");
     }
-    const double t0 = 0.5 * sc_.end_s;
+    const double t0 = sc_.steady_from_s;
     std::vector<double> sum(keys.size(), 0.0);
     long n = 0;
     const std::size_t none = t.names.size(), it = t.column("time_s");

@@ -1279,6 +1279,9 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
                      [&](double x) { return x > 0 && x <= b.bound_s; });
     }
     if (sc.end_s / m.dt_s > 1e12) t.fail("end_s", "fewer than 1e12 steps");
+    const double end = sc.end_s;
+    sc.steady_from_s = t.num("steady_from_s", 0.5 * end, "a start of the steady-state window in [0, end_s) (s)",
+                             [end](double x) { return x >= 0 && x < end; });
     t.finish();
   }
 

@@ -66,6 +66,7 @@ struct Scenario {
   std::vector<dem::Fill> fills;
   std::vector<int> fill_lines;        // source line of each fill (1-based), for insertion errors
   double end_s = 0;                   // simulated duration
+  double steady_from_s = 0;           // steady-state window [steady_from_s, end_s] of the summary means (default end_s / 2)
   double snapshot_interval_s = 0;     // particle snapshots (0: first and last only)
   double series_interval_s = 0;       // time-series rows
   StepBound step_bound;

@@ -230,7 +230,7 @@ const char* kSizeHelp = R"(usage: augur size SCENARIO.yaml [--service-factor 1.1
 Sizes the drive motor and gearbox of the scenario's conveyor (the scenario needs a machine:
 section; its fill is taken as the full conveyor at the start):
   1. runs the scenario with an ideal speed source at the target screw speed (DIR/steady):
-     shaft torque and power, mean and peak over the second half, and the breakaway torque
+     shaft torque and power, mean and peak over the steady window (time.steady_from_s), and the breakaway torque
   2. picks the smallest catalogue motor and standard gear ratio (helical, CEMA efficiency)
      that runs within rating at the service factor (SF x mean torque <= rated torque through
      the gearbox), starts the full conveyor (min(locked-rotor, pull-up) torque through the
@@ -429,13 +429,13 @@ int size_command(const std::vector<std::string>& a) {
   if (steady.status != kExitOk) return steady.status;
   SizeRequirements req;
   req.screw_speed_rpm = rpm;
-  const auto [mean_T, peak_T] = mean_peak(steady.series, "coupling_torque_Nm", 0.5 * sc.end_s);
+  const auto [mean_T, peak_T] = mean_peak(steady.series, "coupling_torque_Nm", sc.steady_from_s);
   req.mean_torque_Nm = mean_T;
   req.peak_torque_Nm = peak_T;
   req.breakaway_torque_Nm = steady.transient.breakaway_torque_Nm;
   const double w = rpm * std::numbers::pi / 30;
   const HandCalculation hand =
-      hand_calculation(sc, rpm, sc.screw ? mean_peak(steady.series, "fill_level", 0.5 * sc.end_s).first : 0.0);
+      hand_calculation(sc, rpm, sc.screw ? mean_peak(steady.series, "fill_level", sc.steady_from_s).first : 0.0);
 
   // 2. selection
   const SizeChoice choice = select_motor(motors, req, rules);
@@ -449,7 +449,7 @@ int size_command(const std::vector<std::string>& a) {
                                     {"breakaway_torque_Nm", req.breakaway_torque_Nm},
                                     {"mean_power_W", req.mean_torque_Nm * w},
                                     {"peak_power_W", req.peak_torque_Nm * w},
-                                    {"window_s", io::JsonValue::Array{0.5 * sc.end_s, sc.end_s}}};
+                                    {"window_s", io::JsonValue::Array{sc.steady_from_s, sc.end_s}}};
   io::JsonValue::Object report{{"scenario", sc.name},
                                {"catalogue", catalogue},
                                {"rules", io::JsonValue::Object{{"service_factor", rules.service_factor},
@@ -470,7 +470,7 @@ int size_command(const std::vector<std::string>& a) {
                 "## Requirement at the screw shaft\n\nIdeal speed source at %.4g rpm (`steady/`), window %.4g–%.4g s.\n\n"
                 "| | torque (N m) | power (W) |\n|---|---|---|\n| mean | %.4g | %.4g |\n| peak | %.4g | %.4g |\n"
                 "| breakaway (full conveyor) | %.4g | |\n\n",
-                rpm, 0.5 * sc.end_s, sc.end_s, req.mean_torque_Nm, req.mean_torque_Nm * w, req.peak_torque_Nm,
+                rpm, sc.steady_from_s, sc.end_s, req.mean_torque_Nm, req.mean_torque_Nm * w, req.peak_torque_Nm,
                 req.peak_torque_Nm * w, req.breakaway_torque_Nm);
   md += buf;
   md += "## Hand calculation (CEMA 350 / ISO 7119, app/estimates.hpp)\n\n" + hand_calculation_md(hand, sc.estimates.loading_class);

@@ -101,6 +101,8 @@ TEST(ScenarioLoader, BadInputsGiveOneClearMessage) {
       {"unknown nested key", "    poisson_ratio: 0.3", "    poisson_ratio: 0.3\n    poison: 1",
        R"(^case\.yaml:12: materials\[0\]\.poison: unknown key; expected one of .*poisson_ratio)"},
       {"wrong type", "  end_s: 0.01", "  end_s: soon", R"(^case\.yaml:5: time\.end_s: 'soon'; expected a number)"},
+      {"steady window after the end", "  end_s: 0.01", "  end_s: 0.01\n  steady_from_s: 0.01",
+       R"(^case\.yaml:\d+: time\.steady_from_s: '0\.01'; expected a start of the steady-state window in \[0, end_s\))"},
       {"wrong type list", "lo_m: [0, 0, 0]\n  hi_m", "lo_m: 0\n  hi_m", R"(^case\.yaml:16: domain\.lo_m: '0'; expected a list of three numbers)"},
       {"missing required", "    density_kg_m3: 1000\n", "",
        R"(^case\.yaml:9: materials\[0\]\.density_kg_m3: \(nothing\); expected a number \(required\))"},
@@ -308,6 +310,8 @@ TEST(ScenarioLoader, ParametricGeometryAndMeshSize) {
 TEST(ScenarioLoader, SetOverridesAndItsErrors) {
   const Scenario sc = parse_scenario(kBase, "case.yaml", {"time.end_s=0.02", "materials[0].poisson_ratio=0.25"});
   EXPECT_DOUBLE_EQ(sc.end_s, 0.02);
+  EXPECT_DOUBLE_EQ(sc.steady_from_s, 0.01);  // default: the second half
+  EXPECT_DOUBLE_EQ(parse_scenario(kBase, "case.yaml", {"time.steady_from_s=0.004"}).steady_from_s, 0.004);
   EXPECT_DOUBLE_EQ(sc.model.materials.material(0).poisson_ratio, 0.25);
   EXPECT_NE(error_of(kBase, "case.yaml", {"time.end_s=-1"}).find("--set time.end_s: time.end_s: '-1'; expected"), std::string::npos);
   EXPECT_NE(error_of(kBase, "case.yaml", {"tiem.end_s=1"}).find("the scenario has no 'tiem'"), std::string::npos);
