@@ -353,6 +353,9 @@ class Runner {
     const dem::Energies e = sim_->energies();
     double backlog = 0;  // mass the inlets owed but could not place (blocked inlet region)
     for (double d : L.inlet_debt_kg) backlog += d;
+    // the series as written (so a resumed run reports the same): read once, for every block below
+    out_->flush();
+    const io::SeriesTable series = io::read_series_csv(dir_ / "series.csv");
     io::JsonValue::Object outlets, walls;
     for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
       outlets.emplace_back(sc_.model.outlets[k].name,
@@ -399,8 +402,8 @@ class Runner {
                                    {"inlet_backlog_kg", backlog}}},
             {"outlets", outlets},
             {"walls_final", walls},
-            {"machine", machine_summary()},
-            {"energy_balance", energy_balance()},
+            {"machine", machine_summary(series)},
+            {"energy_balance", energy_balance(series)},
             {"estimates", estimates_summary()},
             {"state_hash", std::string(hash)}});
     if (backlog > 0.05 * std::max(L.inserted_kg, 1e-30))
@@ -412,10 +415,8 @@ class Runner {
 
   // Steady-state means of the drive's series over the steady window (time.steady_from_s),
   // read back from series.csv (so a resumed run gives the same figures).
-  io::JsonValue machine_summary() {
+  io::JsonValue machine_summary(const io::SeriesTable& t) {
     if (!coupling_) return nullptr;
-    out_->flush();
-    const io::SeriesTable t = io::read_series_csv(dir_ / "series.csv");
     std::vector<std::pair<std::string, std::string>> keys = {
         {"shaft_speed_rpm", "shaft_speed_rpm"},       {"shaft_torque_Nm", "coupling_torque_Nm"},
         {"shaft_torque_dem_Nm", "shaft_torque_dem_Nm"}, {"motor_torque_Nm", "motor_torque_Nm"},
@@ -464,9 +465,7 @@ class Runner {
   // change of its series column (so a resumed run gives the same figures):
   // in = electrical energy (or the speed source's work) + work of prescribed
   // moving walls + energy of inserted particles; out = every sink.
-  io::JsonValue energy_balance() {
-    out_->flush();
-    const io::SeriesTable t = io::read_series_csv(dir_ / "series.csv");
+  io::JsonValue energy_balance(const io::SeriesTable& t) {
     if (t.rows.empty()) return nullptr;
     auto start = [&](const std::string& name) {
       const std::size_t i = t.column(name);
@@ -546,7 +545,7 @@ class Runner {
 
   // The CEMA 350 and ISO 7119 hand calculations for this screw and material,
   // at the measured steady fill level and speed and at the CEMA loading class,
-  // beside the simulated figures (needs machine_summary() first).
+  // beside the simulated figures (needs machine_summary(series) first).
   io::JsonValue estimates_summary() const {
     if (!sc_.screw || steady_.empty()) return nullptr;
     const ScrewGeometry& g = sc_.screw->geometry;
