@@ -116,7 +116,7 @@ class Runner {
     const std::size_t c0 = nrun + nmach;
     for (std::size_t k = 0; k < nout; ++k) load_cells_[k].load(extra[c0 + 2 * k], extra[c0 + 2 * k + 1]);
     make_columns();
-    out_.emplace(io::RunOutput::reopen(dir_, s.step, kOutput));
+    out_.emplace(io::RunOutput::reopen(dir_, s.step, {sc_.text, sc_.seed, opt_.threads}, column_names(), kOutput));
     std::fprintf(stderr, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(),
                  static_cast<long long>(s.step), s.time_s);
     return loop();
@@ -669,7 +669,7 @@ int run_scenario(const Scenario& sc, const RunOptions& opt) {
 
 int resume_run(const std::string& dir, RunOptions opt) {
   const fs::path d(dir);
-  for (const char* f : {"scenario.yaml", "source_path.txt", "checkpoint.bin", "checkpoint.json", "run.h5"})
+  for (const char* f : {"scenario.yaml", "source_path.txt", "checkpoint.bin", "checkpoint.json"})
     if (!fs::exists(d / f))
       throw ScenarioError(dir + ": cannot resume: " + f + " is missing; expected the output folder of an earlier augur run");
   std::ifstream t(d / "scenario.yaml"), p(d / "source_path.txt");

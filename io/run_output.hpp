@@ -1,13 +1,17 @@
-// Run output: one HDF5 file (particle snapshots + time series), a CSV copy of
-// the series, an XDMF sidecar for ParaView, and a small JSON writer.
+// Run output: HDF5 (particle snapshots + time series), a CSV copy of the
+// series, an XDMF sidecar for ParaView, and a small JSON writer.
 //
-//   DIR/run.h5      /particles/NNNNNN/{position_m, velocity_m_s, ...}, /series/<name>
-//   DIR/series.csv  the same series rows, one header line of column names
-//   DIR/run.xmf     XDMF 3 temporal collection of the snapshots (rewritten atomically)
+//   DIR/run.h5                 run attributes, /series/<name>, /particles/NNNNNN (external links)
+//   DIR/particles/NNNNNN.h5    one snapshot: position_m, velocity_m_s, ...
+//   DIR/series.csv             the same series rows, one header line of column names
+//   DIR/run.xmf                XDMF 3 temporal collection of the snapshot files
 //
-// run.h5 is opened only while a snapshot or a batch of rows is written, so
-// between writes it is closed and valid (an interrupted run leaves a usable
-// file, and other programs may read it during the run).  Layout: docs/output_schema.md.
+// Kill-safe: no file is ever modified in place except series.csv, which is only
+// appended to.  A snapshot file and run.h5 are written whole under a temporary
+// name and renamed, so a process killed at any point (SIGKILL, OOM killer)
+// leaves every earlier snapshot and row readable; reopen() rebuilds run.h5,
+// series.csv and run.xmf from what survived.  HDF5 never prints: its failures
+// are one exception message each.  Layout: docs/output_schema.md.
 #pragma once
 
 #include <cstdint>
@@ -57,8 +61,14 @@ struct ParticleView {
 ParticleView particle_view(const dem::State& s);  // the particles of a solver state
 
 struct OutputOptions {
-  std::size_t flush_rows = 1;  // rows buffered before they go to run.h5 and series.csv
+  std::size_t flush_rows = 1;  // rows buffered before they go to series.csv (and run.h5)
   int deflate = 0;             // gzip level 0-9 of the snapshot datasets (0: contiguous, uncompressed)
+  // run.h5 holds the whole series and is rewritten, not appended to (so that a
+  // kill never damages it): at most this share of the wall time goes to
+  // rewriting it on a flush or snapshot (it may then lag series.csv and
+  // particles/ for a while; close() always brings it up to date).
+  // Infinity: rewrite at every flush and snapshot.
+  double rewrite_share = 0.02;
 };
 
 class RunOutput {
@@ -67,9 +77,14 @@ class RunOutput {
   static RunOutput create(const std::filesystem::path& dir, const RunInfo& info, std::vector<Column> columns,
                           OutputOptions opt = {});
   // Continues the run in dir from a checkpoint taken at resume_step: rows and
-  // snapshots with step > resume_step are dropped (series.csv and run.xmf are
-  // rewritten from run.h5), so continuing gives the files of an uninterrupted run.
+  // snapshots with step > resume_step are dropped, so continuing gives the files
+  // of an uninterrupted run.  The rows come from series.csv (its complete lines)
+  // or run.h5, whichever holds more, the snapshots from particles/; run.h5,
+  // series.csv and run.xmf are then rewritten.  This form needs run.h5 only for
+  // its attributes and columns; the next one does not need it at all.
   static RunOutput reopen(const std::filesystem::path& dir, std::int64_t resume_step, OutputOptions opt = {});
+  static RunOutput reopen(const std::filesystem::path& dir, std::int64_t resume_step, const RunInfo& info,
+                          std::vector<Column> columns, OutputOptions opt = {});
 
   RunOutput(RunOutput&&) noexcept;
   RunOutput& operator=(RunOutput&&) noexcept;
@@ -77,11 +92,11 @@ class RunOutput {
   RunOutput& operator=(const RunOutput&) = delete;
   ~RunOutput();  // close()s; errors are swallowed there, so call close() to see them
 
-  void write_snapshot(const ParticleView& p);   // /particles/NNNNNN, then run.xmf
+  void write_snapshot(const ParticleView& p);   // particles/NNNNNN.h5, then run.xmf (and run.h5)
   void write_snapshot(const dem::State& s) { write_snapshot(particle_view(s)); }
   void append_row(const std::vector<double>& row);  // one value per column, in column order; step never decreases
-  void flush();   // writes buffered rows (call before taking a checkpoint)
-  void close();   // flush; idempotent
+  void flush();   // writes buffered rows to series.csv, then run.h5 (call before taking a checkpoint)
+  void close();   // flush and bring run.h5 up to date; idempotent
 
   const std::filesystem::path& dir() const { return dir_; }
   const std::vector<Column>& columns() const { return columns_; }
@@ -96,18 +111,27 @@ class RunOutput {
     std::int64_t n;
   };
   RunOutput() = default;
+  void take(RunOutput& o) noexcept;  // the moves: every member, o left closed
   void write_xmf() const;
+  void write_index();             // run.h5 from series_ and snaps_ (temporary file, then rename)
+  void update_index(bool force);  // write_index unless the rewrite share says wait
+  void append_csv(const std::vector<std::vector<double>>& rows);
 
   std::filesystem::path dir_;
+  RunInfo info_;
   std::vector<Column> columns_;
   OutputOptions opt_;
   std::vector<SnapshotInfo> snaps_;
-  std::vector<std::vector<double>> pending_;  // rows not yet in run.h5
-  std::int64_t rows_ = 0;                     // rows in run.h5
+  std::vector<std::vector<double>> series_;   // every row in series.csv, by column (run.h5 is rewritten from it)
+  std::vector<std::vector<double>> pending_;  // rows not yet in series.csv
+  std::int64_t rows_ = 0;                     // rows in series.csv
   std::size_t step_col_ = 0;
   double last_step_ = -std::numeric_limits<double>::infinity();  // step of the last row
   std::ofstream csv_;
   bool open_ = false;
+  bool index_stale_ = false;                  // run.h5 lags series_ or snaps_
+  double index_cost_s_ = 0;                   // wall time of the last rewrite of run.h5
+  double index_written_at_s_ = 0;             // when it was written (steady clock)
 };
 
 // --- JSON -------------------------------------------------------------------
@@ -147,6 +171,7 @@ struct SeriesTable {
   // index of the column with this name; names.size() if there is none
   std::size_t column(std::string_view name) const;
 };
-SeriesTable read_series_csv(const std::filesystem::path& path);  // throws std::runtime_error naming the file
+// A last line without its newline (a killed writer) is not a row.  Throws std::runtime_error naming the file.
+SeriesTable read_series_csv(const std::filesystem::path& path);
 
 }  // namespace augur::io

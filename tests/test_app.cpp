@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <thread>
 #include <filesystem>
@@ -381,6 +382,31 @@ TEST(Run, ResumedRunEqualsUninterruptedBitwise) {
   }
 }
 
+// Resume rebuilds the output from the checkpoint and what survived: with run.h5
+// destroyed (it printed 40 lines of HDF5 diagnostics and failed before) and
+// run.xmf gone, the resumed run still ends with the files of an uninterrupted one.
+TEST(Run, ResumeRebuildsADestroyedRunH5) {
+  const fs::path a = scratch("rebuild_whole"), b = scratch("rebuild_resumed");
+  const std::string whole = run_to(kBase, a, 1);
+  run_to(kBase, b, 1, 137);
+  std::ofstream(b / "run.h5", std::ios::trunc) << "destroyed";
+  fs::remove(b / "run.xmf");
+  augur::app::RunOptions opt;
+  opt.threads = 0;
+  opt.progress = false;
+  testing::internal::CaptureStderr();
+  const int rc = augur::app::resume_run(b.string(), opt);
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(rc, augur::app::kExitOk) << err;
+  EXPECT_EQ(err.find("HDF5-DIAG"), std::string::npos) << err;
+  EXPECT_EQ(hash_of(whole), hash_of(slurp(b / "summary.json")));
+  EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
+  EXPECT_EQ(slurp(a / "run.xmf"), slurp(b / "run.xmf"));
+  const hid_t f = H5Fopen((b / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0);
+  if (f >= 0) H5Fclose(f);
+}
+
 // With a drive train coupled to the drum, the checkpoint carries the Bullet
 // state and the coupling's accumulators: the resumed run is still bitwise equal.
 TEST(Run, MachineRunResumesBitwise) {
@@ -527,6 +553,80 @@ TEST(Cli, SigtermKeepsWhatWasComputed) {
   ASSERT_EQ(sh("run " + (d / "case.yaml").string() + " --out " + whole), 0);
   EXPECT_EQ(hash_of(slurp(fs::path(out) / "summary.json")), hash_of(slurp(fs::path(whole) / "summary.json")));
   EXPECT_EQ(slurp(fs::path(out) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
+}
+
+
+// SIGKILL at varied times of a real `augur run` that writes a snapshot every few
+// steps: every kill leaves run.h5 openable with /particles listable, series.csv
+// of complete rows, and `--resume` (from the last safety checkpoint) ends with
+// the series of an uninterrupted run.  Returns {kill points, of which passed}.
+std::pair<int, int> kill_and_resume(const std::string& tag, int points) {
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
+  const fs::path d = scratch(tag);
+  std::ofstream(d / "case.yaml") << replace(replace(kBase, "  end_s: 0.01", "  end_s: 0.12"), "snapshot_interval_s: 0.005",
+                                            "snapshot_interval_s: 0.0002");
+  auto sh = [&](const std::string& args) {
+    const int st = std::system((augur + " " + args + " --quiet >" + (d / "out.txt").string() + " 2>&1").c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(sh("run " + (d / "case.yaml").string() + " --out " + (d / "whole").string()), 0);
+  const double whole_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string whole_csv = slurp(d / "whole" / "series.csv");
+  int killed = 0, passed = 0, resumed = 0;
+  for (int i = 0; i < points; ++i) {
+    const fs::path out = d / ("kill" + std::to_string(i));
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execl(augur.c_str(), augur.c_str(), "run", (d / "case.yaml").c_str(), "--out", out.c_str(), "--quiet",
+            "--checkpoint-every", "1", nullptr);
+      _exit(99);
+    }
+    // kill times spread over the run (golden-ratio sequence)
+    const double at_s = 0.1 + 0.9 * whole_s * std::fmod(0.618034 * (i + 1), 1.0);
+    std::this_thread::sleep_for(std::chrono::duration<double>(at_s));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFSIGNALED(status)) continue;  // it finished first: not a kill point
+    ++killed;
+    std::string why;
+    if (fs::exists(out / "run.h5")) {
+      const hid_t f = H5Fopen((out / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      H5G_info_t gi{};
+      if (f < 0) why = "run.h5 does not open";
+      else if (H5Gget_info_by_name(f, "/particles", &gi, H5P_DEFAULT) < 0) why = "/particles cannot be listed";
+      if (f >= 0) H5Fclose(f);
+      const std::string csv = slurp(out / "series.csv");
+      const std::size_t cut = csv.rfind('\n');
+      if (cut != std::string::npos && whole_csv.compare(0, cut + 1, csv, 0, cut + 1) != 0) why += " series.csv rows differ";
+    }
+    if (fs::exists(out / "checkpoint.bin")) {
+      if (sh("run --resume " + out.string()) != 0) why += " resume failed: " + slurp(d / "out.txt");
+      else if (slurp(out / "series.csv") != whole_csv) why += " resumed series.csv differs";
+      ++resumed;
+    } else {  // killed before its first checkpoint: resume refuses with one message
+      if (sh("run --resume " + out.string()) != 2) why += " resume without a checkpoint did not exit 2";
+    }
+    EXPECT_EQ(why, "") << tag << " kill point " << i << " at " << at_s << " s";
+    passed += why.empty();
+  }
+  std::printf("%s: %d of %d kill points passed (%d resumed from a checkpoint); the whole run took %.2f s\n", tag.c_str(),
+              passed, killed, resumed, whole_s);
+  EXPECT_GT(resumed, 0) << "no kill point came after a checkpoint";
+  EXPECT_GE(killed, points / 2) << "most runs ended before their kill time";
+  return {killed, passed};
+}
+
+TEST(Cli, SigkillDuringARunKeepsItResumable) {
+  const auto [killed, passed] = kill_and_resume("sigkill", 6);
+  EXPECT_EQ(passed, killed);
+}
+
+// the same at 40 kill points (validation label: about 40 runs)
+TEST(CliValidation, SigkillAtFortyPointsKeepsTheRunResumable) {
+  const auto [killed, passed] = kill_and_resume("sigkill40", 40);
+  EXPECT_EQ(passed, killed);
 }
 
 }  // namespace

@@ -1,10 +1,20 @@
-// Run output: HDF5 layout and values, XDMF sidecar, CSV, resume truncation, JSON.
+// Run output: HDF5 layout and values, XDMF sidecar, CSV, resume truncation,
+// kill points (SIGKILL at any write), HDF5 failures as one message, JSON.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <signal.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <limits>
+#include <thread>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -82,15 +92,21 @@ std::vector<T> read(hid_t f, const std::string& path, hid_t type) {
   H5Dclose(d);
   return v;
 }
+// (the object is opened first: HDF5 1.10's H5Aopen_by_name misreads a string
+// attribute behind an external link, as readers that open the object, h5py, do not)
 std::string str_attr(hid_t loc, const char* obj, const char* name) {
-  hid_t a = H5Aopen_by_name(loc, obj, name, H5P_DEFAULT, H5P_DEFAULT);
-  hid_t t = H5Aget_type(a);
+  hid_t o = H5Oopen(loc, obj, H5P_DEFAULT);
+  hid_t a = H5Aopen(o, name, H5P_DEFAULT);
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
   char* c = nullptr;
   H5Aread(a, t, &c);
   std::string s = c ? c : "";
   H5free_memory(c);
   H5Tclose(t);
   H5Aclose(a);
+  H5Oclose(o);
   return s;
 }
 template <class T>
@@ -139,7 +155,16 @@ void dump_object(hid_t o, const std::string& name, std::string& out) {
     H5Sclose(s), H5Tclose(t);
   }
 }
-herr_t dump_link(hid_t g, const char* name, const H5L_info_t*, void* out) {
+herr_t dump_link(hid_t g, const char* name, const H5L_info_t* info, void* out) {
+  if (info->type == H5L_TYPE_EXTERNAL) {  // a snapshot file: its name here, its content from dump_run
+    std::vector<char> buf(info->u.val_size);
+    const char *file = nullptr, *obj = nullptr;
+    unsigned flags = 0;
+    H5Lget_val(g, name, buf.data(), buf.size(), H5P_DEFAULT);
+    H5Lunpack_elink_val(buf.data(), buf.size(), &flags, &file, &obj);
+    *static_cast<std::string*>(out) += std::string(name) + " -> " + file + ":" + obj + "\n";
+    return 0;
+  }
   hid_t o = H5Oopen(g, name, H5P_DEFAULT);
   dump_object(o, name, *static_cast<std::string*>(out));
   H5Oclose(o);
@@ -154,6 +179,15 @@ std::string dump(const fs::path& file) {
   H5Lvisit(f, H5_INDEX_NAME, H5_ITER_INC, dump_link, &out);
   H5Gclose(root);
   H5Fclose(f);
+  return out;
+}
+// run.h5 and every snapshot file, in name order
+std::string dump_run(const fs::path& dir) {
+  std::string out = dump(dir / "run.h5");
+  std::vector<fs::path> snaps;
+  for (const auto& e : fs::directory_iterator(dir / "particles")) snaps.push_back(e.path());
+  std::sort(snaps.begin(), snaps.end());
+  for (const auto& p : snaps) out += "== " + p.filename().string() + "\n" + dump(p);
   return out;
 }
 
@@ -202,7 +236,7 @@ bool parse_xml(const std::string& s, std::vector<XmlElement>& out) {
 TEST(RunOutput, WritesSnapshotsAndSeries) {
   const fs::path dir = fresh_dir("basic");
   {
-    auto out = RunOutput::create(dir, {"scenario: test\n", 42, 3}, columns());
+    auto out = RunOutput::create(dir, {"scenario: test\n", 42, 3}, columns(), {.rewrite_share = INFINITY});
     for (int k = 0; k < 10; ++k) {
       out.append_row(row(k));
       if (k == 2) out.write_snapshot(snap(0).view(2e-4, 20));
@@ -210,7 +244,7 @@ TEST(RunOutput, WritesSnapshotsAndSeries) {
     }
     EXPECT_EQ(out.rows(), 10);
     EXPECT_EQ(out.snapshots(), 2);
-    // the file is valid while the run is still open
+    // the file is valid and complete while the run is still open
     hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     ASSERT_GE(f, 0);
     EXPECT_EQ(read<double>(f, "/series/step", H5T_NATIVE_DOUBLE).size(), 10u);
@@ -279,6 +313,26 @@ TEST(RunOutput, WritesSnapshotsAndSeries) {
   EXPECT_FALSE(std::getline(csv, line));
 }
 
+// With the default rewrite share run.h5 may lag series.csv during the run (it is
+// rewritten whole, at most ~2 % of the wall time), but it is always valid and a
+// prefix of the series; close() brings it up to date.
+TEST(RunOutput, Hdf5LagsTheCsvOnlyWhileOpen) {
+  const fs::path dir = fresh_dir("lag");
+  auto out = RunOutput::create(dir, {}, columns());
+  for (int k = 0; k < 2000; ++k) out.append_row(row(k));
+  hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const auto mid = read<double>(f, "/series/step", H5T_NATIVE_DOUBLE);
+  H5Fclose(f);
+  EXPECT_LE(mid.size(), 2000u);
+  for (std::size_t k = 0; k < mid.size(); ++k) ASSERT_EQ(mid[k], row(static_cast<int>(k))[1]);
+  EXPECT_EQ(read_series_csv(dir / "series.csv").rows.size(), 2000u);  // every row, at once
+  out.close();
+  f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_EQ(read<double>(f, "/series/step", H5T_NATIVE_DOUBLE).size(), 2000u);
+  H5Fclose(f);
+}
+
 TEST(RunOutput, XdmfIsWellFormedAndReferencesDatasets) {
   const fs::path dir = fresh_dir("xdmf");
   {
@@ -288,8 +342,6 @@ TEST(RunOutput, XdmfIsWellFormedAndReferencesDatasets) {
   }
   std::vector<XmlElement> el;
   ASSERT_TRUE(parse_xml(slurp(dir / "run.xmf"), el));
-  hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  ASSERT_GE(f, 0);
   int grids = 0, items = 0;
   std::vector<std::string> times;
   for (const auto& e : el) {
@@ -307,8 +359,13 @@ TEST(RunOutput, XdmfIsWellFormedAndReferencesDatasets) {
     if (e.name != "DataItem") continue;
     ++items;
     ASSERT_EQ(e.attrs.at("Format"), "HDF");
-    ASSERT_TRUE(e.text.starts_with("run.h5:"));
-    const std::string path = e.text.substr(7);
+    // FILE:/DATASET, FILE relative to the folder of run.xmf: one file per snapshot
+    const std::size_t colon = e.text.find(':');
+    ASSERT_NE(colon, std::string::npos) << e.text;
+    ASSERT_TRUE(e.text.starts_with("particles/")) << e.text;
+    const std::string path = e.text.substr(colon + 1);
+    hid_t f = H5Fopen((dir / e.text.substr(0, colon)).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0) << e.text;
     ASSERT_GT(H5Lexists(f, path.c_str(), H5P_DEFAULT), 0) << path;
     hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
     std::string shape;
@@ -317,9 +374,8 @@ TEST(RunOutput, XdmfIsWellFormedAndReferencesDatasets) {
     hid_t t = H5Dget_type(d);
     EXPECT_EQ(e.attrs.at("Precision"), std::to_string(H5Tget_size(t))) << path;
     EXPECT_EQ(e.attrs.at("NumberType"), H5Tget_class(t) == H5T_FLOAT ? "Float" : "Int") << path;
-    H5Tclose(t), H5Dclose(d);
+    H5Tclose(t), H5Dclose(d), H5Fclose(f);
   }
-  H5Fclose(f);
   EXPECT_EQ(grids, 2);
   EXPECT_EQ(items, 2 * 7);
   EXPECT_EQ(times, (std::vector<std::string>{"0.5", "1.5"}));
@@ -342,7 +398,7 @@ TEST(RunOutput, ResumeTruncatesToCheckpoint) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    auto out = RunOutput::create(b, info, columns(), {.flush_rows = 3});
+    auto out = RunOutput::create(b, info, columns(), {.flush_rows = 3, .rewrite_share = INFINITY});
     for (int k = 0; k < 10; ++k) emit(out, k);
     _exit(out.rows() == 10 ? 0 : 1);
   }
@@ -365,9 +421,192 @@ TEST(RunOutput, ResumeTruncatesToCheckpoint) {
   }
   EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
   EXPECT_EQ(slurp(a / "run.xmf"), slurp(b / "run.xmf"));
-  const std::string da = dump(a / "run.h5"), db = dump(b / "run.h5");
-  EXPECT_NE(da.find("particles/000001/radius_m dataset"), std::string::npos);
+  const std::string da = dump_run(a), db = dump_run(b);
+  EXPECT_NE(da.find("particles/000001 -> particles/000001.h5:/"), std::string::npos) << da;
+  EXPECT_NE(da.find("== 000001.h5\n/ group\n  @step"), std::string::npos) << da;
+  EXPECT_NE(da.find("radius_m dataset"), std::string::npos);
   EXPECT_EQ(da, db);
+
+  // the same from series.csv and particles/ alone, with run.h5 destroyed
+  std::ofstream(b / "run.h5", std::ios::trunc) << "not HDF5";
+  {
+    auto out = RunOutput::reopen(b, 40, info, columns());
+    for (int k = 5; k < 10; ++k) emit(out, k);
+  }
+  EXPECT_EQ(slurp(a / "series.csv"), slurp(b / "series.csv"));
+  EXPECT_EQ(dump_run(a), dump_run(b));
+}
+
+// HDF5 failures are one message naming the file, never HDF5's printed error stack.
+TEST(RunOutput, Hdf5FailureIsOneMessage) {
+  const fs::path dir = fresh_dir("garbage");
+  fs::create_directories(dir);
+  std::ofstream(dir / "run.h5") << "this is not an HDF5 file\n";
+  testing::internal::CaptureStderr();
+  std::string what;
+  try {
+    RunOutput::reopen(dir, 10);
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "") << "HDF5 printed its error stack";
+  EXPECT_NE(what.find((dir / "run.h5").string()), std::string::npos) << what;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  EXPECT_NE(what.find("signature"), std::string::npos) << what;  // HDF5's own reason, in one line
+}
+
+// --- kill points ---
+
+// particles of snapshot j of the kill test: 100 + 7 j of them
+Snap kill_snap(int j) {
+  Snap s;
+  for (int i = 0; i < 100 + 7 * j; ++i) {
+    s.id.push_back(1000 * j + i);
+    s.mat.push_back(i % 3);
+    s.r.push_back(1e-3 * (1 + i % 5));
+    s.x.push_back({0.01 * i, 1.0 / (j + 1), -1.0 / 3 * i});
+    s.v.push_back({1.0 * j, -0.5 * i, 0});
+    s.w.push_back({0, 0, 2.0 * i + j});
+  }
+  return s;
+}
+constexpr int kRowsPerSnap = 2;
+constexpr int kSnapsBeforeKills = 24;  // a steady run: the file already holds many snapshots
+
+// what the writer had finished, in memory shared with the parent
+struct KillProgress {
+  std::atomic<int> started{0}, rows{0}, snaps{0}, busy{0};
+};
+
+// writes rows (each one flushed) and a snapshot every kRowsPerSnap rows until killed
+[[noreturn]] void kill_writer(const fs::path& dir, KillProgress* pr) {
+  auto out = RunOutput::create(dir, {"kill points", 5, 1}, columns(), {.flush_rows = 1, .rewrite_share = INFINITY});
+  for (int k = 0;; ++k) {
+    if (k == kRowsPerSnap * kSnapsBeforeKills) pr->started = 1;
+    pr->busy = 1;
+    out.append_row(row(k));
+    pr->busy = 0;
+    pr->rows = k + 1;
+    if (k % kRowsPerSnap == 0) {
+      const int j = k / kRowsPerSnap;
+      pr->busy = 1;
+      out.write_snapshot(kill_snap(j).view(1e-4 * k, 10 * k));
+      pr->busy = 0;
+      pr->snaps = j + 1;
+    }
+  }
+}
+
+// "" if every row and snapshot the writer finished reads back exactly, else the first problem
+std::string check_killed(const fs::path& dir, int rows_done, int snaps_done) {
+  std::ostringstream why;
+  const hid_t f = H5Fopen((dir / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return "run.h5 does not open";
+  H5G_info_t gi{};
+  if (H5Gget_info_by_name(f, "/particles", &gi, H5P_DEFAULT) < 0) {
+    H5Fclose(f);
+    return "/particles cannot be listed";
+  }
+  if (static_cast<int>(gi.nlinks) < snaps_done) why << "run.h5 lists " << gi.nlinks << " of " << snaps_done << " snapshots; ";
+  for (int j = 0; j < static_cast<int>(gi.nlinks) && why.str().empty(); ++j) {
+    char g[64];
+    std::snprintf(g, sizeof g, "/particles/%06d/", j);
+    const Snap s = kill_snap(j);
+    std::vector<double> x;
+    for (const Vec3& p : s.x) x.insert(x.end(), {p.x, p.y, p.z});
+    if (read<double>(f, g + std::string("position_m"), H5T_NATIVE_DOUBLE) != x ||
+        read<std::int64_t>(f, g + std::string("id"), H5T_NATIVE_INT64) != s.id ||
+        num_attr<std::int64_t>(f, g, "step", H5T_NATIVE_INT64) != 10 * kRowsPerSnap * j)
+      why << "snapshot " << j << " differs; ";
+  }
+  const auto cols = columns();
+  std::size_t h5_rows = 0;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    const auto v = read<double>(f, "/series/" + cols[c].name, H5T_NATIVE_DOUBLE);
+    h5_rows = v.size();
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (v[k] != row(static_cast<int>(k))[c]) why << "run.h5 row " << k << " differs; ";
+  }
+  H5Fclose(f);
+  if (static_cast<int>(h5_rows) < rows_done) why << "run.h5 holds " << h5_rows << " of " << rows_done << " rows; ";
+  const SeriesTable t = read_series_csv(dir / "series.csv");
+  if (static_cast<int>(t.rows.size()) < rows_done) why << "series.csv holds " << t.rows.size() << " of " << rows_done << " rows; ";
+  for (std::size_t k = 0; k < t.rows.size(); ++k)
+    if (t.rows[k] != row(static_cast<int>(k))) why << "series.csv row " << k << " differs; ";
+  // the sidecar: well formed, every data item in a snapshot file that exists
+  std::vector<XmlElement> el;
+  if (!parse_xml(slurp(dir / "run.xmf"), el)) why << "run.xmf is not well formed; ";
+  int grids = 0;
+  for (const auto& e : el) {
+    grids += e.name == "Grid" && e.attrs.count("GridType") && e.attrs.at("GridType") == "Uniform";
+    if (e.name == "DataItem" && !fs::exists(dir / e.text.substr(0, e.text.find(':')))) why << e.text << " is missing; ";
+  }
+  if (grids < snaps_done) why << "run.xmf lists " << grids << " of " << snaps_done << " snapshots; ";
+  return why.str();
+}
+
+// SIGKILL at 201 points of a writer that does nothing but write: every row and
+// snapshot it finished survives in run.h5, series.csv and run.xmf, and reopen()
+// continues from them (the single-file run.h5 lost its /particles group at 77 of
+// 201 kill points of a steady run, and then could not be resumed at all).
+TEST(RunOutput, SigkillAtAnyWritePointKeepsEverythingWrittenBefore) {
+  constexpr int kPoints = 201;
+  auto* pr = static_cast<KillProgress*>(
+      mmap(nullptr, sizeof(KillProgress), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0));
+  ASSERT_NE(pr, MAP_FAILED);
+  int survived = 0, inside_a_write = 0, max_rows = 0, min_rows = 1 << 30;
+  for (int i = 0; i < kPoints; ++i) {
+    const fs::path dir = fresh_dir("kill");
+    new (pr) KillProgress();
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) kill_writer(dir, pr);
+    while (!pr->started.load()) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    // kill times spread over the next ~40 ms of writing (golden-ratio sequence)
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(40000 * std::fmod(0.618034 * i, 1.0))));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the writer stopped by itself";
+    const int rows = pr->rows.load(), snaps = pr->snaps.load();
+    inside_a_write += pr->busy.load();
+    max_rows = std::max(max_rows, rows);
+    min_rows = std::min(min_rows, rows);
+    std::string why;
+    try {
+      why = check_killed(dir, rows, snaps);
+      if (why.empty()) {  // and the run continues from what the kill left
+        auto out = RunOutput::reopen(dir, std::numeric_limits<std::int64_t>::max());
+        if (out.rows() < rows || out.snapshots() < snaps) why = "reopen lost rows or snapshots";
+        const int k = static_cast<int>(out.rows());
+        out.append_row(row(k));
+        if (k % kRowsPerSnap == 0) out.write_snapshot(kill_snap(k / kRowsPerSnap).view(1e-4 * k, 10 * k));
+        out.close();
+        if (why.empty()) why = check_killed(dir, k + 1, static_cast<int>(out.snapshots()));
+      }
+    } catch (const std::exception& e) {
+      why = std::string("exception: ") + e.what();
+    }
+    EXPECT_EQ(why, "") << "kill point " << i << " (" << rows << " rows, " << snaps << " snapshots done)";
+    survived += why.empty();
+  }
+  munmap(pr, sizeof(KillProgress));
+  std::printf("kill points: %d, survived %d, inside a write call %d; %d to %d rows written\n", kPoints, survived,
+              inside_a_write, min_rows, max_rows);
+  RecordProperty("kill_points_survived", survived);
+  EXPECT_EQ(survived, kPoints);
+  EXPECT_GT(inside_a_write, kPoints / 2) << "most kills must land inside a write for the test to mean something";
+}
+
+// A killed writer may leave part of its last line: it is not a row.
+TEST(RunOutput, PartialLastLineOfSeriesIsNotARow) {
+  const fs::path dir = fresh_dir("partial");
+  fs::create_directories(dir);
+  std::ofstream(dir / "series.csv") << "step,x_m\n1,2\n3,4\n5,";
+  const SeriesTable t = read_series_csv(dir / "series.csv");
+  EXPECT_EQ(t.names, (std::vector<std::string>{"step", "x_m"}));
+  EXPECT_EQ(t.rows, (std::vector<std::vector<double>>{{1, 2}, {3, 4}}));
 }
 
 TEST(RunOutput, EmptyAndCompressedSnapshots) {
