@@ -16,6 +16,7 @@
 #include <sstream>
 #include <variant>
 
+#include "app/strict_yaml.hpp"
 #include "dem/contact/registry.hpp"
 #include "dem/trimesh.hpp"
 #include "geometry/inspect.hpp"
@@ -1064,6 +1065,7 @@ void read_screw(Obj& root, Scenario& sc, const std::vector<MeshOrigin>& meshes) 
 Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
   Source src{path, {}};
   check_nesting(text, path);
+  if (auto e = strict_yaml_error(text, path)) throw ScenarioError(*e);
   YAML::Node doc;
   try {
     doc = YAML::Load(text);
@@ -1239,6 +1241,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     d << "the mesh is " << size << " m across and the particles " << 2 * rmin << "-" << 2 * rmax << " m";
     if (size < 2 * rmin) fail(d.str() + ": far too small for the particles");
     if (size > 1e4 * 2 * rmax) fail(d.str() + ": far too large for the particles");
+    if (auto why = geometry::mesh_domain_mismatch(tm, m.domain.lo, m.domain.hi)) fail(*why);
     if (tm.mean_edge_length() < 0.01 * 2 * rmin)
       fail("its mean triangle edge (" + std::to_string(tm.mean_edge_length()) + " m) is below a hundredth of the smallest particle");
   }
@@ -1305,6 +1308,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw ScenarioError(path + ": no such scenario file; expected a YAML file (see scenarios/ for examples)");
+  if (auto e = scenario_file_error(path)) throw ScenarioError(*e);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path + ": cannot be opened for reading; check its permissions");
   std::ostringstream ss;

@@ -182,6 +182,9 @@ void TriMesh::triangles_near(const Vec3& p, double r, std::vector<int>& out) con
 
 TriMesh load_mesh(const std::string& path, double unit_scale) {
   if (!std::filesystem::exists(path)) throw std::runtime_error("mesh file '" + path + "' does not exist");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))  // assimp would block on a FIFO
+    throw std::runtime_error("'" + path + "' is not a regular file (a folder, FIFO or device)");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |

@@ -25,6 +25,7 @@ add_library(augur_geometry
   screw.cpp
   housing.cpp
   mesh_io.cpp
+  mesh_read.cpp
   cad_occt.cpp
   inspect.cpp
   mesh_command.cpp)

@@ -1,5 +1,9 @@
-// STEP and IGES through OpenCASCADE: read, tessellate, weld into one TriMesh.
+// STEP and IGES through OpenCASCADE: read, check the unit, tessellate (coarse
+// to fine, so the triangle count is known before it can run away), weld into
+// one TriMesh.
 #include <BRepBndLib.hxx>
+#include <BRepTools.hxx>
+#include <IGESData_IGESModel.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
@@ -17,20 +21,60 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <Standard_Failure.hxx>
+#include <Standard_OutOfMemory.hxx>
+#include <TColStd_SequenceOfAsciiString.hxx>
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <new>
+#include <string>
 #include <unordered_map>
 
 #include "geometry/mesh_io.hpp"
 
 namespace augur::geometry {
 
-dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt) {
+namespace {
+
+std::string sci(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2g", x);
+  return b;
+}
+
+// metres per unit of a STEP length unit name ("MILLIMETRE", "INCH", ...); 0 if unknown
+double step_unit_m(std::string u) {
+  for (char& c : u) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (u.find("INCH") != std::string::npos) return 0.0254;
+  if (u.find("FOOT") != std::string::npos || u.find("FEET") != std::string::npos) return 0.3048;
+  if (u.find("METRE") == std::string::npos && u.find("METER") == std::string::npos) return 0;
+  if (u.find("MILLI") != std::string::npos) return 1e-3;
+  if (u.find("CENTI") != std::string::npos) return 1e-2;
+  if (u.find("MICRO") != std::string::npos) return 1e-6;
+  if (u.find("DECI") != std::string::npos) return 1e-1;
+  if (u.find("KILO") != std::string::npos) return 1e3;
+  return 1;
+}
+
+// triangles of the current tessellation, over every face
+std::size_t triangles_of(const TopoDS_Shape& shape) {
+  std::size_t n = 0;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) t = BRep_Tool::Triangulation(TopoDS::Face(ex.Current()), loc);
+    if (!t.IsNull()) n += static_cast<std::size_t>(t->NbTriangles());
+  }
+  return n;
+}
+
+dem::TriMesh load_occt_unguarded(const std::string& path, bool iges, const CadOptions& opt) {
   const char* kind = iges ? "IGES" : "STEP";
   TopoDS_Shape shape;
+  double file_unit_m = 0;  // the file's length unit in metres (0: not known)
   // OpenCASCADE prints transfer statistics to stdout by default: keep the report clean
   Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
   try {
@@ -41,6 +85,7 @@ dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt
       IGESControl_Reader r;
       st = r.ReadFile(path.c_str());
       if (st == IFSelect_RetDone) {
+        if (!r.IGESModel().IsNull()) file_unit_m = r.IGESModel()->GlobalSection().UnitValue();
         r.TransferRoots();
         shape = r.OneShape();
       }
@@ -48,6 +93,13 @@ dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt
       STEPControl_Reader r;
       st = r.ReadFile(path.c_str());
       if (st == IFSelect_RetDone) {
+        TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
+        r.FileUnits(lengths, angles, solid_angles);
+        for (int i = 1; i <= lengths.Length(); ++i) {
+          const double u = step_unit_m(lengths(i).ToCString());
+          if (i == 1 || u == file_unit_m) file_unit_m = u;
+          else file_unit_m = 0;  // several length units: not one to compare with
+        }
         r.TransferRoots();
         shape = r.OneShape();
       }
@@ -63,6 +115,13 @@ dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt
   if (shape.IsNull())
     throw GeometryError(std::string(kind) + " file '" + path +
                         "' holds no shape that can be transferred; export solids or surfaces, not drawings");
+  // the file carries its unit (OpenCASCADE converts it); a scale given as well must say the same
+  if (opt.unit_scale > 0 && !(file_unit_m > 0 && std::fabs(opt.unit_scale - file_unit_m) <= 1e-9 * file_unit_m))
+    throw GeometryError(std::string(kind) + " file '" + path + "': a unit scale of " + sci(opt.unit_scale) +
+                        " m per unit (unit_scale:, --unit) " +
+                        (file_unit_m > 0 ? "contradicts the file's own unit (" + sci(file_unit_m) + " m)"
+                                         : "cannot be checked against the file's units") +
+                        "; " + kind + " carries its units: remove unit_scale / --unit");
 
   const double mm = 1e-3;  // session unit -> metres
   Bnd_Box box;
@@ -74,8 +133,40 @@ dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt
   const double diag_mm = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
   double defl_m = opt.linear_deflection_m;
   if (!(defl_m > 0)) defl_m = opt.particle_diameter_m > 0 ? 0.2 * opt.particle_diameter_m : diag_mm * mm / 500;
+  // Coarse to fine by factors of 4 in deflection, so the triangle count is
+  // known before it can run away: on a surface of radius R edges are about
+  // sqrt(8 R deflection) long, so the count grows about as 1/deflection (as
+  // 1/sqrt on planes bounded by curves; OpenCASCADE's own criteria make it up to
+  // ~1/deflection^1.2).  The growth measured between the last two levels
+  // predicts the count at the target; past kMaxTessellationTriangles it is refused.
+  const double limit = static_cast<double>(kMaxTessellationTriangles);
+  const auto too_many = [&](double n_at_target, double min_defl_m) {
+    throw GeometryError(std::string(kind) + " file '" + path + "': a tessellation deflection of " + sci(defl_m) +
+                        " m would give about " + sci(n_at_target) + " triangles (more than " +
+                        std::to_string(kMaxTessellationTriangles) + "); give a deflection of at least " +
+                        sci(min_defl_m) +
+                        " m (--deflection, or deflection_m: in a scenario; by default a fifth of the particle diameter)");
+  };
   try {
-    BRepMesh_IncrementalMesh mesher(shape, defl_m / mm, false, opt.angular_deflection_rad, false);
+    double level = std::max(defl_m, diag_mm * mm / 50), prev_level = 0, n = 0, prev_n = 0;
+    for (;;) {
+      BRepTools::Clean(shape);
+      BRepMesh_IncrementalMesh mesher(shape, level / mm, false, opt.angular_deflection_rad, false);
+      n = static_cast<double>(triangles_of(shape));
+      if (level <= defl_m) break;
+      if (prev_n > 0) {
+        const double p = std::clamp(std::log(std::max(n, 1.0) / prev_n) / std::log(prev_level / level), 0.75, 1.25);
+        const double predicted = n * std::pow(level / defl_m, p);
+        // the deflection to suggest assumes the steepest growth, so that following it works
+        if (predicted > limit) too_many(predicted, level * std::pow(n / limit, 1 / 1.25));
+      }
+      prev_level = level;
+      prev_n = std::max(n, 1.0);
+      level = std::max(defl_m, level / 4);
+    }
+    if (n > limit) too_many(n, defl_m * std::pow(n / limit, 1 / 1.25));
+  } catch (const Standard_OutOfMemory&) {
+    throw;
   } catch (const Standard_Failure& e) {
     throw GeometryError("cannot tessellate " + std::string(kind) + " file '" + path + "': " + e.GetMessageString());
   }
@@ -135,6 +226,20 @@ dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt
     throw GeometryError(std::string(kind) + " file '" + path + "': tessellation gave no triangles (" +
                         std::to_string(faces_without) + " faces failed); check the model in the CAD tool");
   return dem::TriMesh(std::move(verts), std::move(tris));
+}
+
+}  // namespace
+
+// OpenCASCADE and the weld throw out-of-memory past the estimate only; it is bad input too
+dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt) {
+  try {
+    return load_occt_unguarded(path, iges, opt);
+  } catch (const Standard_OutOfMemory&) {
+  } catch (const std::bad_alloc&) {
+  }
+  throw GeometryError(std::string(iges ? "IGES" : "STEP") + " file '" + path +
+                      "': out of memory while tessellating it; give a coarser deflection (--deflection, or "
+                      "deflection_m: in a scenario)");
 }
 
 }  // namespace augur::geometry

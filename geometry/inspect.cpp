@@ -664,4 +664,12 @@ std::string report_json(const MeshReport& r) {
   return o + "}\n";
 }
 
+std::optional<std::string> mesh_domain_mismatch(const dem::TriMesh& mesh, const Vec3& domain_lo_m, const Vec3& domain_hi_m) {
+  const Vec3 m = mesh.bounds_hi() - mesh.bounds_lo(), d = domain_hi_m - domain_lo_m;
+  const double mesh_m = std::max({m.x, m.y, m.z}), domain_m = std::max({d.x, d.y, d.z});
+  if (!(mesh_m > kMaxMeshToDomain * domain_m)) return std::nullopt;
+  return "the mesh is " + fmt("%.3g", mesh_m) + " m across, " + fmt("%.0f", mesh_m / domain_m) +
+         " times the domain (" + fmt("%.3g", domain_m) + " m): far larger than the domain";
+}
+
 }  // namespace augur::geometry

@@ -73,6 +73,13 @@ struct MeshReport {
 };
 
 MeshReport inspect(const dem::TriMesh& mesh, const InspectOptions& opt = {});
+
+// A mesh far larger than the simulation domain (its largest extent over
+// kMaxMeshToDomain times the domain's): a wrong unit scale (a 20 mm part read
+// in metres, inches taken for millimetres), never a wall the particles can
+// use.  The reason, with both sizes, or nothing.
+constexpr double kMaxMeshToDomain = 10;
+std::optional<std::string> mesh_domain_mismatch(const dem::TriMesh& mesh, const Vec3& domain_lo_m, const Vec3& domain_hi_m);
 std::string report_text(const MeshReport& r);
 std::string report_json(const MeshReport& r);
 

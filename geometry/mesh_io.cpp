@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <new>
 
 namespace augur::geometry {
 
@@ -108,6 +109,9 @@ dem::TriMesh load_cad(const std::string& path, const CadOptions& opt) {
   if (!std::filesystem::exists(path))
     throw GeometryError("mesh file '" + path + "' does not exist: check the path (relative to the working folder)");
   if (std::filesystem::is_directory(path)) throw GeometryError("'" + path + "' is a folder, not a mesh file");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))  // a FIFO or device would block or never end
+    throw GeometryError("'" + path + "' is not a regular file (a FIFO, device or socket); give a mesh file");
   const CadFormat fmt = cad_format(path);
   switch (fmt) {
     case CadFormat::unsupported:
@@ -126,10 +130,17 @@ dem::TriMesh load_cad(const std::string& path, const CadOptions& opt) {
                           "): give the unit it was exported in, e.g. --unit mm (or unit_scale: 0.001 in a scenario)");
     scale = fmt == CadFormat::mesh_metres ? 1.0 : 1e-3;
   }
+  const std::string e = lower_ext(path);
   try {
+    if (e == ".stl" || e == ".obj" || e == ".ply") return read_mesh_file(path, scale);
     return dem::load_mesh(path, scale);
-  } catch (const std::exception& e) {
-    throw GeometryError(std::string(e.what()) + "; check that the file is complete and really " + lower_ext(path) +
+  } catch (const GeometryError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw GeometryError("'" + path + "': out of memory while reading it; the mesh is too large: decimate it below " +
+                        std::to_string(kMaxMeshTriangles) + " triangles");
+  } catch (const std::exception& x) {
+    throw GeometryError(std::string(x.what()) + "; check that the file is complete and really " + e +
                         " (re-export it from the CAD tool)");
   }
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -264,6 +265,80 @@ TEST(ScenarioLoader, BadMeshesAreNamed) {
     EXPECT_TRUE(std::regex_search(msg, std::regex(expect))) << file << ": " << msg;
     EXPECT_NE(msg.find("case.yaml:19"), std::string::npos) << msg;
   }
+}
+
+// Issue 8 part 3, items 4, 7 and 8: YAML that yaml-cpp accepts silently (a
+// repeated key, a second document), a text far larger than a scenario, and
+// meshes that cost unbounded memory or time or cannot be meant (a FIFO, a
+// part 250 times the domain, a unit scale contradicting a STEP file's own).
+TEST(ScenarioLoader, StrictYamlAndBoundedInputs) {
+  const std::vector<BadCase> cases = {
+      {"repeated key", "seed: 3", "seed: 3\nseed: 4",
+       R"(^case\.yaml:4: seed: duplicate key \(first given at line 3; .*\); remove one of them)"},
+      {"repeated nested key", "    poisson_ratio: 0.3", "    poisson_ratio: 0.3\n    poisson_ratio: 0.25",
+       R"(^case\.yaml:12: materials\[0\]\.poisson_ratio: duplicate key \(first given at line 11)"},
+      {"repeated key in a flow mapping", "restitution: 0.5}", "restitution: 0.5, friction: 0.2}",
+       R"(^case\.yaml:14: interactions\.default\.friction: duplicate key \(first given at line 14)"},
+      {"second document", "  series_interval_s: 0.001\n", "  series_interval_s: 0.001\n---\nseed: 5\n",
+       R"(^case\.yaml:3[0-9]: a second YAML document \(after '---'\); a scenario is one document)"},
+      {"a 2 MB scenario", "  series_interval_s: 0.001\n", "  series_interval_s: 0.001\n#" + std::string(2 << 20, 'x') + "\n",
+       R"(^case\.yaml: 209\d{4} bytes; a scenario is at most 1024 kB)"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = error_of(replace(kBase, c.from, c.to));
+    EXPECT_TRUE(std::regex_search(msg, std::regex(c.expect))) << c.what << ":\n  got      " << msg << "\n  expected " << c.expect;
+  }
+  // what stays valid: a document end marker, equal keys in different mappings
+  EXPECT_EQ(error_of(kBase + "...\n"), "(no error)");
+  EXPECT_EQ(error_of(replace(kBase, "restitution: 0.5}", "restitution: 0.5, rolling: {friction: 0.1}}")).find("duplicate"),
+            std::string::npos);
+
+  // meshes (walls[0] on line 19)
+  const fs::path dir = scratch("bounded");
+  ASSERT_EQ(mkfifo((dir / "pipe.stl").c_str(), 0600), 0);
+  {  // a 10 mm cube written in millimetres
+    std::ofstream f(dir / "cube_mm.stl");
+    f << "solid c\n";
+    const double q[8][3] = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {10, 10, 0}, {0, 0, 10}, {10, 0, 10}, {0, 10, 10}, {10, 10, 10}};
+    const int t[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& tri : t) {
+      f << "facet normal 0 0 0\nouter loop\n";
+      for (int k : tri) f << "vertex " << q[k][0] << " " << q[k][1] << " " << q[k][2] << "\n";
+      f << "endloop\nendfacet\n";
+    }
+    f << "endsolid c\n";
+  }
+  // the 190-byte PLY of the report: a header claiming 1e9 vertices (it took 11.8 GB)
+  std::ofstream(dir / "huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+                                     "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                     "end_header\n" << std::string(40, '\0');
+  const std::string step = std::string(AUGUR_SOURCE_DIR) + "/assets/screw_sample.step";
+  const std::vector<std::pair<std::string, std::string>> meshes = {
+      {"file: pipe.stl, unit_scale: 0.001", R"(walls\[0\]\.file: .*pipe\.stl.*(not a regular file|a folder or a device))"},
+      {"file: cube_mm.stl, unit_scale: 1",
+       R"(^.*case\.yaml:19: walls: 'm' \(cube_mm\.stl\): the mesh is 10 m across, 250 times the domain \(0\.04 m\): far larger than the domain; check unit_scale)"},
+      {"file: huge.ply, unit_scale: 0.001",
+       R"(walls\[0\]\.file: .*huge\.ply.*claims 1000000000 vertex, 1 face \(at least 12000000001 bytes\) but the file holds 40 bytes)"},
+      {"file: " + step + ", unit_scale: 1",
+       R"(walls\[0\]\.file: .*screw_sample\.step.*a unit scale of 1 m per unit \(unit_scale:, --unit\) contradicts the file's own unit \(0\.001 m\); STEP carries its units)"},
+      {"file: " + step + ", deflection_m: 1.0e-9",
+       R"(walls\[0\]\.file: .*screw_sample\.step.*a tessellation deflection of 1e-09 m would give about .* triangles \(more than 1000000\); give a deflection of at least)"},
+  };
+  for (const auto& [wall, expect] : meshes) {
+    const std::string text =
+        replace(kBase, "walls:\n", "walls:\n  - {name: m, type: mesh, material: grains, " + wall + "}\n");
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string msg = error_of(text, (dir / "case.yaml").string());
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_TRUE(std::regex_search(msg, std::regex(expect))) << wall << ":\n  got      " << msg << "\n  expected " << expect;
+    EXPECT_NE(msg.find("case.yaml:19"), std::string::npos) << msg;
+    EXPECT_LT(s, 60) << wall << ": refused only after " << s << " s";  // a hang guard, not a timing
+  }
+  // a unit scale equal to the STEP file's own (millimetres) is accepted
+  const std::string same = replace(kBase, "walls:\n", "walls:\n  - {name: m, type: mesh, material: grains, file: " + step +
+                                                          ", unit_scale: 0.001}\n");
+  EXPECT_EQ(error_of(same, (dir / "case.yaml").string()).find("unit scale"), std::string::npos);
 }
 
 // Parametric screws and housings named in the scenario are built at load time;

@@ -4,11 +4,15 @@
 // measured correctly; bad input gives exit code 2 with a message naming the
 // file and the fix.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <chrono>
+#include <regex>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -493,6 +497,128 @@ TEST(Geometry, BadInputIsNamed) {
   EXPECT_EQ(run_mesh({"screw", "--help"}), 0);
   EXPECT_EQ(run_mesh({"housing", "--help"}), 0);
   EXPECT_EQ(run_mesh({"bogus"}, &err), 2);
+}
+
+// Our STL, OBJ and PLY readers (issue 8 part 3, items 4 and fuzzing): the same
+// 10 mm cube in every format and encoding reads as the same closed, outward
+// mesh of 8 vertices and 12 triangles; ASCII coordinates are exact doubles.
+TEST(MeshReaders, EveryFormatReadsTheSameCube) {
+  const std::string c = kSrc + "/fuzz/corpus/";
+  for (const char* f : {"stl/cube_ascii.stl", "stl/cube_binary.stl", "stl/cube_binary_solid_header.stl",
+                        "obj/cube_quads.obj", "ply/cube_ascii.ply", "ply/cube_binary_little_endian.ply",
+                        "ply/cube_binary_big_endian.ply"}) {
+    const TriMesh m = g::load_cad(c + f, 1e-3);
+    EXPECT_TRUE(m.issues().empty()) << f << ": " << (m.issues().empty() ? "" : m.issues()[0].what);
+    EXPECT_EQ(m.vertices().size(), 8u) << f;
+    EXPECT_EQ(m.num_triangles(), 12u) << f;
+    EXPECT_EQ(m.num_open_edges(), 0) << f;
+    const g::MeshReport r = g::inspect(m, {.particle_diameter_m = 0, .axis = {}, .find_axis = false});
+    EXPECT_NEAR(r.volume_m3, 1e-6, 1e-18) << f << ": closed and outward";
+    EXPECT_EQ(m.bounds_hi().x, 0.01) << f;
+  }
+  // ASCII STL written at %.17g reads back bitwise (assimp read floats)
+  const TriMesh screw = g::make_screw(g::screw_params_from_map({{"outer_diameter_m", "0.1"}, {"shaft_diameter_m", "0.03"},
+                                                                {"pitch_m", "0.08"}, {"flight_thickness_m", "0.006"},
+                                                                {"length_m", "0.3"}}));
+  g::write_stl_ascii(screw, tmp("exact.stl"));
+  const TriMesh back = g::load_cad(tmp("exact.stl"), 1.0);
+  ASSERT_EQ(back.num_triangles(), screw.num_triangles());
+  for (std::size_t t = 0; t < screw.num_triangles(); ++t)
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(norm(back.vertex(static_cast<int>(t), k) - screw.vertex(static_cast<int>(t), k)), 0.0) << t;
+}
+
+// One row per broken file: each is refused with one message naming the file,
+// where in it, and the fix, before anything large is allocated.
+TEST(MeshReaders, BrokenFilesGiveOneMessage) {
+  std::string huge_stl(84, '\0');
+  const std::uint32_t n = 1000000000;
+  std::memcpy(&huge_stl[80], &n, 4);
+  std::string big_list = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                         "property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n" +
+                         std::string(36, '\0');
+  const std::int32_t count = 1000000000;
+  big_list.append(reinterpret_cast<const char*>(&count), 4).append(12, '\0');
+  const std::string tri_ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  struct Row {
+    const char* file;
+    std::string bytes, expect;
+  };
+  const std::vector<Row> rows = {
+      {"huge.stl", huge_stl, R"('.*huge\.stl': the header says 1000000000 triangles \(50000000084 bytes\) but the file has 84 bytes: it is truncated)"},
+      {"empty.stl", "", R"(only 0 bytes: too short for a binary STL)"},
+      {"two.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n", R"(two\.stl': line 4: expected 'vertex X Y Z')"},
+      {"open.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n", R"(line 3: a loop without 'endloop': the file is truncated)"},
+      {"word.stl", "solid x\nfacet normal 0 0 1\nbanana\n", R"(line 3: unexpected 'banana' in an ASCII STL)"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", R"(range\.obj': line 4: face index 9 but the file has 3 vertices)"},
+      {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", R"(line 4: face vertex '0': expected an index 1, 2, \.\.\.)"},
+      {"back.obj", "v 0 0 0\nf -2 -1 -3\n", R"(line 2: face index -2 but only 1 vertices so far)"},
+      {"concave.obj", "v 0 0 0\nv 2 0 0\nv 2 2 0\nv 1 0.5 0\nf 1 2 3 4\n", R"(line 5: a concave, non-planar or degenerate polygon of 4 vertices)"},
+      {"short.obj", "v 1 2\n", R"(line 1: expected 'v X Y Z')"},
+      {"none.obj", "# nothing\n", R"(none\.obj': the file holds no triangles)"},
+      {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\n"
+                   "property float z\nend_header\n" + std::string(30, '\0'),
+       R"(huge\.ply': header: claims 1000000000 vertex \(at least 12000000000 bytes\) but the file holds 30 bytes)"},
+      {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", R"(line 2: unknown format 'binary_middle_endian')"},
+      {"index.ply", tri_ply + "3 0 1 9\n", R"(face 0: vertex index 9\.0+ but the file has 3 vertices)"},
+      {"list.ply", big_list, R"(face 0: a list of 1000000000\.0+ values; expected a count 0\.\.1000)"},
+      {"header.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", R"(no 'end_header')"},
+      {"early.ply", tri_ply.substr(0, tri_ply.size() - 18) + "0.000 0.000 0.000\n1.000 0.000 0.000\n",
+       R"(vertex 2: the file ends early: it is truncated)"},
+      {"noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float u\nend_header\n1\n", R"(element vertex: needs properties x, y and z)"},
+  };
+  for (const Row& r : rows) {
+    {
+      std::ofstream f(tmp(r.file), std::ios::binary | std::ios::trunc);
+      f.write(r.bytes.data(), static_cast<std::streamsize>(r.bytes.size()));
+    }
+    std::string msg = "(no error)";
+    try {
+      g::load_cad(tmp(r.file), 1e-3);
+    } catch (const g::GeometryError& e) {
+      msg = e.what();
+    }
+    EXPECT_TRUE(std::regex_search(msg, std::regex(r.expect))) << r.file << ":\n  got      " << msg << "\n  expected " << r.expect;
+    EXPECT_NE(msg.find(r.file), std::string::npos) << msg;
+  }
+}
+
+// Tiny inputs with unbounded cost (issue 8 part 3, item 4) and STEP units (item 8):
+// refused with exit 2 and one message, before the memory or time is spent.
+TEST(MeshReaders, TinyInputsWithUnboundedCostAreRefused) {
+  const std::string step = kSrc + "/assets/screw_sample.step", inch = kSrc + "/fuzz/corpus/step/cylinder_inch.step";
+  std::filesystem::remove(tmp("pipe.stl"));
+  ASSERT_EQ(mkfifo(tmp("pipe.stl").c_str(), 0600), 0);
+  struct Row {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  const std::vector<Row> rows = {
+      // aborted on an uncaught OpenCASCADE out-of-memory
+      {{"inspect", step, "--particle-diameter", "1e-9"},
+       R"(screw_sample\.step': a tessellation deflection of 2e-10 m would give about .* triangles \(more than 1000000\); give a deflection of at least .* m \(--deflection)"},
+      // ran for minutes
+      {{"inspect", step, "--deflection", "1e-7"}, R"(a tessellation deflection of 1e-07 m would give about)"},
+      // blocked forever
+      {{"inspect", tmp("pipe.stl"), "--unit", "mm"}, R"(pipe\.stl' is not a regular file \(a FIFO, device or socket\))"},
+      // STEP carries its units: a contradicting scale is refused
+      {{"inspect", step, "--unit", "m"}, R"(a unit scale of 1 m per unit \(unit_scale:, --unit\) contradicts the file's own unit \(0\.001 m\))"},
+      {{"inspect", inch, "--unit", "mm"}, R"(cylinder_inch\.step': a unit scale of 0\.001 .* contradicts the file's own unit \(0\.025 m\))"},
+  };
+  for (const Row& r : rows) {
+    std::string err;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(run_mesh(r.args, &err), 2) << r.args[1] << " " << r.args.back() << ": " << err;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_TRUE(std::regex_search(err, std::regex(r.expect))) << "got      " << err << "\n  expected " << r.expect;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "one message: " << err;
+    EXPECT_LT(s, 60) << "refused only after " << s << " s";  // a hang guard, not a timing
+  }
+  // a scale equal to the file's own unit is accepted and changes nothing
+  const TriMesh a = g::load_cad(inch, g::CadOptions{}), b = g::load_cad(inch, 0.0254);
+  EXPECT_EQ(a.vertices(), b.vertices());
+  EXPECT_NEAR(a.bounds_hi().z - a.bounds_lo().z, 0.020, 1e-9);  // a 20 mm cylinder, written in inches
 }
 
 // `augur mesh screw` in millimetres -> file in metres -> `augur mesh inspect`: the
