@@ -13,8 +13,19 @@ Path detect() {
   return Path::baseline;
 #else
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("x86-64-v4")) return Path::avx512;
-  if (__builtin_cpu_supports("x86-64-v3")) return Path::avx2;
+#if defined(__clang__) && __clang_major__ < 16
+  // clang 14 (the fuzz preset) knows no level names: the features that make them
+  // (those it can test; F16C, MOVBE and LZCNT come with AVX2 + BMI2 on every such CPU)
+  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
+                  __builtin_cpu_supports("bmi2");
+  const bool v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                  __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                  __builtin_cpu_supports("avx512vl");
+#else
+  const bool v3 = __builtin_cpu_supports("x86-64-v3"), v4 = __builtin_cpu_supports("x86-64-v4");
+#endif
+  if (v4) return Path::avx512;
+  if (v3) return Path::avx2;
   return Path::baseline;
 #endif
 }

@@ -1,17 +1,9 @@
 // libFuzzer target for the scenario loader: any bytes must give either a
 // Scenario or a ScenarioError, never a crash, hang or sanitizer report.
 // Build and run: docs/fuzzing.md.
-#include <cstddef>
-#include <cstdint>
-#include <string>
-
-#include "app/scenario.hpp"
+#include "fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  try {
-    (void)augur::app::parse_scenario(text, "/nonexistent/fuzz.yaml");
-  } catch (const augur::app::ScenarioError&) {
-  }
+  augur::fuzz::scenario_input(data, size);
   return 0;
 }

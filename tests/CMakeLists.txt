@@ -1,5 +1,8 @@
 # Default suite: every tests/test_*.cpp is one GoogleTest executable.
-# Long validation runs carry the ctest label `validation` (see CMakePresets.json).
+# Long validation runs carry the ctest label `validation` (see CMakePresets.json):
+# a test whose suite name ends in "Validation" (TEST(FishFeederValidation, ...))
+# gets that label instead of `unit`, so `ctest --preset release` leaves it out
+# and `ctest --preset validation` runs it.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB AUGUR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -16,6 +19,8 @@ foreach(src ${AUGUR_TEST_SOURCES})
     AUGUR_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/reference"
     AUGUR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AUGUR_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Validation.*" PROPERTIES LABELS unit
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Validation.*" PROPERTIES LABELS validation
+    TIMEOUT 7200 ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()

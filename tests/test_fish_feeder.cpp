@@ -193,7 +193,7 @@ FeederRun run_feeder(const std::vector<std::string>& extra) {
   return {torque / std::max(n, 1), current / std::max(n, 1), discharged, lost, inserted};
 }
 
-TEST(FishFeeder, ScenarioWithItsOwnHousingAndDcMotor) {
+TEST(FishFeederValidation, ScenarioWithItsOwnHousingAndDcMotor) {
   const FeederRun r = run_feeder({});
   const double torque = r.torque, current = r.current, discharged = r.discharged, lost = r.lost, inserted = r.inserted;
   // no-load current: bearing friction 1e-4 N m / (30 x 0.8) / 0.02 N m/A = 0.21 mA
@@ -205,7 +205,7 @@ TEST(FishFeeder, ScenarioWithItsOwnHousingAndDcMotor) {
 }
 
 // The same at a prescribed speed (the ideal speed source, as codes that prescribe rotation do).
-TEST(FishFeeder, ScenarioWithItsOwnHousingAtPrescribedSpeed) {
+TEST(FishFeederValidation, ScenarioWithItsOwnHousingAtPrescribedSpeed) {
   const FeederRun r = run_feeder({"machine.drive={type: speed, rpm: 191, ramp_s: 0.05, start_s: 0.1, rotor_inertia_kg_m2: 1.0e-6}"});
   EXPECT_GT(r.discharged, 0.1 * r.inserted);
   EXPECT_LT(r.lost, 0.02 * r.inserted);
