@@ -28,7 +28,11 @@ class StrictHandler : public YAML::EventHandler {
 
   void OnDocumentStart(const YAML::Mark& mark) override {
     if (++documents_ == 2) second_line_ = mark.line + 1;
+    stalled_ = documents_ > 1 && mark.pos <= last_pos_;
+    last_pos_ = mark.pos;
   }
+  // yaml-cpp 0.7 returns empty documents without end on some bad input (",<2", found by fuzz_scenario)
+  bool stalled() const { return stalled_; }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { leaf(mark, "", true); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { leaf(mark, "*", false); }
@@ -124,7 +128,8 @@ class StrictHandler : public YAML::EventHandler {
   }
 
   std::string file_;
-  int documents_ = 0, second_line_ = 0;
+  int documents_ = 0, second_line_ = 0, last_pos_ = -1;
+  bool stalled_ = false;
   std::vector<Level> stack_;
   std::vector<bool> key_of_;  // per open level: it is a key of its parent map
 };
@@ -144,7 +149,7 @@ std::optional<std::string> strict_yaml_error(const std::string& text, const std:
   StrictHandler h(file);
   try {
     YAML::Parser parser(in);
-    while (parser.HandleNextDocument(h)) {
+    while (parser.HandleNextDocument(h) && !h.stalled()) {
     }
   } catch (const Found& f) {
     return f.message;

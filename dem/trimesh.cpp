@@ -43,6 +43,10 @@ void TriMesh::build() {
   lo_ = hi_ = vertices_[0];
   for (const auto& p : vertices_) { lo_ = cwise_min(lo_, p); hi_ = cwise_max(hi_, p); }
   const double diag = norm(hi_ - lo_);
+  if (!std::isfinite(diag)) {  // e.g. +-1e300: the grid below would cast inf to int (found by fuzz_ply)
+    issues_.push_back({"coordinates so large that the mesh's extent overflows", -1});
+    return;
+  }
 
   // edges: sort the (min, max) vertex pairs of every triangle side
   struct Side { int a, b, tri, k; };

@@ -1,6 +1,8 @@
 // STEP and IGES through OpenCASCADE: read, check the unit, tessellate (coarse
 // to fine, so the triangle count is known before it can run away), weld into
-// one TriMesh.
+// one TriMesh.  OpenCASCADE runs in a child process with its own memory and CPU
+// limits: a damaged file that crashes it (fuzz_step found a null handle in
+// StepToTopoDS_TranslateFace) ends in one message instead of the caller's death.
 #include <BRepBndLib.hxx>
 #include <BRepTools.hxx>
 #include <IGESData_IGESModel.hxx>
@@ -24,9 +26,16 @@
 #include <Standard_OutOfMemory.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -230,8 +239,10 @@ dem::TriMesh load_occt_unguarded(const std::string& path, bool iges, const CadOp
 
 }  // namespace
 
+namespace {
+
 // OpenCASCADE and the weld throw out-of-memory past the estimate only; it is bad input too
-dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt) {
+dem::TriMesh load_occt_guarded(const std::string& path, bool iges, const CadOptions& opt) {
   try {
     return load_occt_unguarded(path, iges, opt);
   } catch (const Standard_OutOfMemory&) {
@@ -240,6 +251,110 @@ dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt
   throw GeometryError(std::string(iges ? "IGES" : "STEP") + " file '" + path +
                       "': out of memory while tessellating it; give a coarser deflection (--deflection, or "
                       "deflection_m: in a scenario)");
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+
+constexpr rlim_t kChildCpu_s = 900;
+
+bool write_all(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+
+// the child: limits, the work, and the answer on fd: 'M' counts vertices triangles, or 'E' message
+[[noreturn]] void child(int fd, const std::string& path, bool iges, const CadOptions& opt) {
+  const rlimit cpu{kChildCpu_s, kChildCpu_s};
+  setrlimit(RLIMIT_CPU, &cpu);
+  if (!kAsan) {  // ASan reserves terabytes of address space: no limit under it
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages > 0 && page > 0) {
+      const rlim_t half = static_cast<rlim_t>(pages) * static_cast<rlim_t>(page) / 2;
+      const rlimit as{half, half};
+      setrlimit(RLIMIT_AS, &as);
+    }
+  }
+  std::string out;
+  try {
+    const dem::TriMesh m = load_occt_guarded(path, iges, opt);
+    const std::uint64_t nv = m.vertices().size(), nt = m.num_triangles();
+    out.reserve(1 + 16 + nv * sizeof(Vec3) + nt * sizeof(std::array<int, 3>));
+    out += 'M';
+    out.append(reinterpret_cast<const char*>(&nv), 8).append(reinterpret_cast<const char*>(&nt), 8);
+    out.append(reinterpret_cast<const char*>(m.vertices().data()), nv * sizeof(Vec3));
+    out.append(reinterpret_cast<const char*>(m.triangles().data()), nt * sizeof(std::array<int, 3>));
+  } catch (const std::exception& e) {
+    out = std::string("E") + e.what();
+  } catch (...) {
+    out = std::string("E") + (iges ? "IGES" : "STEP") + " file '" + path + "': OpenCASCADE failed on it; re-export it";
+  }
+  _exit(write_all(fd, out.data(), out.size()) ? 0 : 3);
+}
+
+}  // namespace
+
+dem::TriMesh load_occt(const std::string& path, bool iges, const CadOptions& opt) {
+  const std::string kind = iges ? "IGES" : "STEP";
+  int fd[2];
+  if (::pipe(fd) != 0) return load_occt_guarded(path, iges, opt);  // no child: read it here
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd[0]);
+    ::close(fd[1]);
+    return load_occt_guarded(path, iges, opt);
+  }
+  if (pid == 0) {
+    ::close(fd[0]);
+    child(fd[1], path, iges, opt);
+  }
+  ::close(fd[1]);
+  std::string in;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t r = ::read(fd[0], buf, sizeof buf);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    in.append(buf, static_cast<std::size_t>(r));
+  }
+  ::close(fd[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!in.empty() && in[0] == 'E') throw GeometryError(in.substr(1));
+  if (in.size() >= 17 && in[0] == 'M') {
+    std::uint64_t nv = 0, nt = 0;
+    std::memcpy(&nv, in.data() + 1, 8);
+    std::memcpy(&nt, in.data() + 9, 8);
+    if (in.size() == 17 + nv * sizeof(Vec3) + nt * sizeof(std::array<int, 3>)) {
+      std::vector<Vec3> v(nv);
+      std::vector<std::array<int, 3>> t(nt);
+      std::memcpy(v.data(), in.data() + 17, nv * sizeof(Vec3));
+      std::memcpy(t.data(), in.data() + 17 + nv * sizeof(Vec3), nt * sizeof(std::array<int, 3>));
+      return dem::TriMesh(std::move(v), std::move(t));
+    }
+  }
+  const std::string how = WIFSIGNALED(status) ? std::string("was killed by ") + strsignal(WTERMSIG(status))
+                                              : "stopped with exit code " + std::to_string(WEXITSTATUS(status));
+  const bool cpu = WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU;
+  throw GeometryError(kind + " file '" + path + "': OpenCASCADE, reading it in a child process, " + how +
+                      (cpu ? " after " + std::to_string(kChildCpu_s) + " s of CPU; give a coarser deflection"
+                           : "; the file is damaged or holds what OpenCASCADE 7.6 cannot read: re-export it (STEP AP214)"));
 }
 
 }  // namespace augur::geometry

@@ -409,7 +409,10 @@ MeshReport inspect(const dem::TriMesh& m, const InspectOptions& opt) {
   for (const auto& is : m.issues()) {
     if (is.what.rfind("degenerate", 0) == 0) ++rep.degenerate;
     else if (is.what.rfind("inconsistent", 0) == 0) ++rep.inconsistent_normals;
-    else rep.warnings.push_back(is.what + ": the mesh cannot be used; re-export it from the CAD tool");
+    else {
+      rep.warnings.push_back(is.what + ": the mesh cannot be used; re-export it from the CAD tool");
+      rep.unusable = true;
+    }
   }
   if (rep.triangles == 0 || m.vertices().empty() || m.num_edges() <= 0) return rep;
   rep.lo_m = m.bounds_lo();

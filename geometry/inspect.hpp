@@ -67,6 +67,7 @@ struct MeshReport {
   int small_triangles = 0;       // longest edge < particle diameter / 10
   int large_triangles = 0;       // longest edge > 10 particle diameters
   bool size_mismatch = false;    // mesh far too small or large for the particles
+  bool unusable = false;         // non-finite or out-of-range data, no triangles: warnings[0] says which
   AxisReport axis;
   ScrewReport screw;
   std::vector<std::string> warnings;  // one line each, with the fix

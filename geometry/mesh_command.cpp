@@ -322,6 +322,7 @@ int cmd_inspect(const std::vector<std::string>& a) {
   MeshReport r = inspect(m, io);
   r.source = file;
   std::fputs(json ? report_json(r).c_str() : report_text(r).c_str(), stdout);
+  if (r.unusable) return std::fprintf(stderr, "augur: mesh inspect: %s: %s\n", file.c_str(), r.warnings.front().c_str()), kBad;
   if (r.size_mismatch) {
     std::fprintf(stderr, "augur: mesh inspect: %s: %s\n", file.c_str(), r.warnings.back().c_str());
     return kBad;

@@ -12,6 +12,7 @@
 #include <bit>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -69,6 +70,14 @@ class Welder {
                      " triangles; decimate the mesh (e.g. MeshLab: Quadric Edge Collapse) below that");
       tris_.push_back({id(p[0]), id(p[i]), id(p[i + 1])});
     }
+  }
+
+  // a vertex with a NaN or infinite coordinate names where it is
+  const Vec3& finite(const Vec3& v, const Loc& where) const {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+      fail(where.text(), "a vertex coordinate is not a finite number (" + std::to_string(v.x) + ", " +
+                             std::to_string(v.y) + ", " + std::to_string(v.z) + "); the file is damaged: re-export it");
+    return v;
   }
 
   dem::TriMesh finish(double scale) {
@@ -162,6 +171,7 @@ dem::TriMesh read_stl_ascii(const std::string& path, double scale) {
       if (!in_loop) w.fail(line_at(n), "'vertex' outside 'outer loop' ... 'endloop'; the file is damaged: re-export it");
       if (tok.size() != 4 || !to_double(tok[1], x) || !to_double(tok[2], y) || !to_double(tok[3], z))
         w.fail(line_at(n), "expected 'vertex X Y Z' (three numbers); the file is damaged: re-export it");
+      w.finite({x, y, z}, line_loc(n));
       loop.push_back({x, y, z});
       if (loop.size() > 1000) w.fail(line_at(n), "a facet with over 1000 vertices; the file is damaged: re-export it");
     } else if (iequal(k, "outer")) {
@@ -204,7 +214,7 @@ dem::TriMesh read_stl_binary(const std::string& path, std::uintmax_t size, doubl
     if (!in) w.fail("triangle " + count_text(t), "cannot read it (the file shrank while read?)");
     float f[12];
     std::memcpy(f, rec, sizeof f);
-    for (int k = 0; k < 3; ++k) tri[k] = {f[3 + 3 * k], f[4 + 3 * k], f[5 + 3 * k]};
+    for (int k = 0; k < 3; ++k) w.finite(tri[k] = {f[3 + 3 * k], f[4 + 3 * k], f[5 + 3 * k]}, {"triangle", t});
     w.polygon(tri, {"triangle", t});
   }
   return w.finish(scale);
@@ -223,7 +233,8 @@ dem::TriMesh read_stl(const std::string& path, std::uintmax_t size, double scale
   std::uint32_t n = 0;
   std::memcpy(&n, head + 80, 4);
   const bool binary_size = got == 84 && 84 + 50 * std::uintmax_t{n} == size;
-  return says_solid && !binary_size ? read_stl_ascii(path, scale) : read_stl_binary(path, size, scale);
+  const bool has_nul = std::memchr(head, 0, got) != nullptr;  // never in ASCII STL: a damaged binary one
+  return says_solid && !binary_size && !has_nul ? read_stl_ascii(path, scale) : read_stl_binary(path, size, scale);
 }
 
 // --- OBJ ---
@@ -249,6 +260,7 @@ dem::TriMesh read_obj(const std::string& path, double scale) {
       double x, y, z;
       if (tok.size() < 4 || !to_double(tok[1], x) || !to_double(tok[2], y) || !to_double(tok[3], z))
         w.fail(line_at(n), "expected 'v X Y Z' (three numbers); the file is damaged: re-export it");
+      w.finite({x, y, z}, line_loc(n));
       if (pos.size() >= 3 * kMaxMeshTriangles)
         w.fail(line_at(n), "more than " + count_text(3 * kMaxMeshTriangles) + " vertices; decimate the mesh below " +
                                count_text(kMaxMeshTriangles) + " triangles");
@@ -440,6 +452,7 @@ dem::TriMesh read_ply(const std::string& path, std::uintmax_t size, double scale
   std::vector<Vec3> poly;
   for (const PlyElement& e : elems) {
     const bool vert = e.name == "vertex", face = e.name == "face";
+    if (e.props.empty() && !vert && !face) continue;  // no data at all (a count of 1e12 would loop for nothing)
     int ix = -1, iy = -1, iz = -1, iv = -1;
     for (std::size_t p = 0; p < e.props.size(); ++p) {
       const PlyProperty& q = e.props[p];
@@ -481,7 +494,7 @@ dem::TriMesh read_ply(const std::string& path, std::uintmax_t size, double scale
           poly.push_back(pos[static_cast<std::size_t>(idx)]);
         }
       }
-      if (vert) pos.push_back(x);
+      if (vert) pos.push_back(w.finite(x, where));
       if (face) w.polygon(poly, where);
     }
   }

@@ -288,6 +288,9 @@ TEST(ScenarioLoader, StrictYamlAndBoundedInputs) {
     const std::string msg = error_of(replace(kBase, c.from, c.to));
     EXPECT_TRUE(std::regex_search(msg, std::regex(c.expect))) << c.what << ":\n  got      " << msg << "\n  expected " << c.expect;
   }
+  // found by fuzz_scenario: yaml-cpp's event parser returns empty documents without end on ",<2"
+  // (the strict check looped forever); the loader's own parse then says what is wrong
+  EXPECT_NE(error_of(",<2").find("case.yaml:1: expected a mapping of keys"), std::string::npos) << error_of(",<2");
   // what stays valid: a document end marker, equal keys in different mappings
   EXPECT_EQ(error_of(kBase + "...\n"), "(no error)");
   EXPECT_EQ(error_of(replace(kBase, "restitution: 0.5}", "restitution: 0.5, rolling: {friction: 0.1}}")).find("duplicate"),

@@ -567,6 +567,9 @@ TEST(MeshReaders, BrokenFilesGiveOneMessage) {
       {"early.ply", tri_ply.substr(0, tri_ply.size() - 18) + "0.000 0.000 0.000\n1.000 0.000 0.000\n",
        R"(vertex 2: the file ends early: it is truncated)"},
       {"noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float u\nend_header\n1\n", R"(element vertex: needs properties x, y and z)"},
+      {"nan.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\n", R"(line 5: a vertex coordinate is not a finite number \(1\.0+, nan, 0\.0+\))"},
+      {"inf.obj", "v 0 0 0\nv inf 0 0\n", R"(line 2: a vertex coordinate is not a finite number)"},
+      {"nan.ply", tri_ply.substr(0, tri_ply.size() - 6) + "0 nan 0\n3 0 1 2\n", R"(vertex 2: a vertex coordinate is not a finite number)"},
   };
   for (const Row& r : rows) {
     {
@@ -582,6 +585,31 @@ TEST(MeshReaders, BrokenFilesGiveOneMessage) {
     EXPECT_TRUE(std::regex_search(msg, std::regex(r.expect))) << r.file << ":\n  got      " << msg << "\n  expected " << r.expect;
     EXPECT_NE(msg.find(r.file), std::string::npos) << msg;
   }
+}
+
+// What the fuzzers found (inputs kept in fuzz/regressions/, replayed by
+// tests/test_fuzz_regressions.cpp): each is one clear message and exit 2.
+TEST(MeshReaders, FuzzFindingsGiveOneMessage) {
+  const std::string reg = kSrc + "/fuzz/regressions/";
+  // fuzz_ply: a binary PLY with coordinates near +-1e300 (finite, but the extent overflows): TriMesh cast
+  // infinity to int (UBSan), then `mesh inspect` exited 2 with an empty message
+  std::filesystem::copy_file(reg + "ply/crash-1feb08806fb3f4398c63eea10840a02f85e4ad36", tmp("huge_coordinates.ply"),
+                             std::filesystem::copy_options::overwrite_existing);
+  const TriMesh m = g::load_cad(tmp("huge_coordinates.ply"), 1e-3);
+  ASSERT_FALSE(m.issues().empty());
+  EXPECT_EQ(m.issues()[0].what, "coordinates so large that the mesh's extent overflows");
+  std::string err;
+  EXPECT_EQ(run_mesh({"inspect", tmp("huge_coordinates.ply"), "--unit", "mm", "--no-axis"}, &err), 2);
+  EXPECT_NE(err.find("huge_coordinates.ply: coordinates so large that the mesh's extent overflows: the mesh cannot be used"),
+            std::string::npos) << err;
+  // fuzz_step: a damaged STEP file on which OpenCASCADE 7.6 dereferences a null handle
+  // (StepToTopoDS_TranslateFace::Init): it killed the process; now OpenCASCADE runs in a child
+  std::filesystem::copy_file(reg + "step/crash-1651e2212fcc8dfe9eeb2f444ac1bd50b86f7ae4", tmp("occt_crash.step"),
+                             std::filesystem::copy_options::overwrite_existing);
+  EXPECT_EQ(run_mesh({"inspect", tmp("occt_crash.step")}, &err), 2);
+  EXPECT_TRUE(std::regex_search(err, std::regex(R"(occt_crash\.step': OpenCASCADE, reading it in a child process, (was killed by|stopped with exit code) .*; the file is damaged or holds what OpenCASCADE 7\.6 cannot read: re-export it)")))
+      << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
 }
 
 // Tiny inputs with unbounded cost (issue 8 part 3, item 4) and STEP units (item 8):
