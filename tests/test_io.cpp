@@ -369,7 +369,7 @@ TEST(RunOutput, XdmfIsWellFormedAndReferencesDatasets) {
     ASSERT_GT(H5Lexists(f, path.c_str(), H5P_DEFAULT), 0) << path;
     hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
     std::string shape;
-    for (auto k : dims(d)) shape += (shape.empty() ? "" : " ") + std::to_string(k);
+    for (auto k : dims(d)) shape.append(shape.empty() ? "" : " ").append(std::to_string(k));
     EXPECT_EQ(e.attrs.at("Dimensions"), shape) << path;
     hid_t t = H5Dget_type(d);
     EXPECT_EQ(e.attrs.at("Precision"), std::to_string(H5Tget_size(t))) << path;
