@@ -164,6 +164,9 @@ int cmd_check(const std::vector<std::string>& a) {
               "  bound min(0.5 t_R, t_H/10) = %.4g s; %.0f steps for %.4g s\n",
               scenario.c_str(), sc.model.dt_s, sc.model.dt_s / b.rayleigh_time_s, b.rayleigh_time_s, b.contact_time_s,
               b.impact_speed_m_s, b.bound_s, std::ceil(sc.end_s / sc.model.dt_s), sc.end_s);
+  if (std::isfinite(b.speed_limit_m_s))
+    std::printf("  health: a wall surface or particle faster than %.3g m/s (t_H = 10 steps) x %.3g ends the run as failed\n",
+                b.speed_limit_m_s, sc.health.max_speed_ratio);
   if (sc.machine) {
     const auto& ms = *sc.machine;
     std::printf("  machine: shaft '%s', J = %.4g kg m^2", ms.wall_name.c_str(), ms.train.screw_inertia_kg_m2);

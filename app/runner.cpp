@@ -59,9 +59,11 @@ constexpr double kFlushWall_s = 1.0;
 
 class Runner {
  public:
-  Runner(const Scenario& sc, const RunOptions& opt, fs::path dir) : sc_(sc), opt_(opt), dir_(std::move(dir)) {
+  Runner(const Scenario& sc, const RunOptions& opt, fs::path dir)
+      : sc_(sc), opt_(opt), dir_(std::move(dir)), health_(sc.health, sc.step_bound.speed_limit_m_s) {
     for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
       load_cells_.emplace_back(k < sc_.load_cell_tau_s.size() ? sc_.load_cell_tau_s[k] : kDefaultLoadCellTau_s);
+    for (const dem::Wall& w : sc_.model.walls) reach_.push_back(w.reach(sc_.model.domain.lo, sc_.model.domain.hi));
   }
 
   int start() {
@@ -117,6 +119,9 @@ class Runner {
     for (std::size_t k = 0; k < nout; ++k) load_cells_[k].load(extra[c0 + 2 * k], extra[c0 + 2 * k + 1]);
     make_columns();
     out_.emplace(io::RunOutput::reopen(dir_, s.step, {sc_.text, sc_.seed, opt_.threads}, column_names(), kOutput));
+    // the start of the energy balance the health check follows: the run's first row
+    const io::SeriesTable series = io::read_series_csv(dir_ / "series.csv");
+    if (!series.rows.empty()) first_row_ = series.rows.front();
     std::fprintf(stderr, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(),
                  static_cast<long long>(s.step), s.time_s);
     return loop();
@@ -145,7 +150,13 @@ class Runner {
       sense_step(dt);
       const std::int64_t k = sim_->state().step;
       const bool last = k == total;
-      record(false, k % every_row == 0 || last, (every_snap && k % every_snap == 0) || last);
+      const bool snap = (every_snap && k % every_snap == 0) || last;
+      record(false, k % every_row == 0 || last, snap);
+      if (failure_) {
+        status = kExitFailed;
+        if (!snap) record(false, false, true);  // the state that failed, for a look in ParaView
+        break;
+      }
       const auto now = clock::now();
       const double wall = std::chrono::duration<double>(now - t0).count();
       if (opt_.progress && (std::chrono::duration<double>(now - last_progress).count() > (tty ? 1.0 : 10.0) || last)) {
@@ -173,10 +184,19 @@ class Runner {
       }
     }
     if (opt_.progress && tty) std::fprintf(stderr, "\n");
-    checkpoint();
+    if (!failure_) checkpoint();  // a failed state is not worth resuming: the last checkpoint stays
+    out_->flush();
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-    write_summary(status == kExitOk ? "completed" : "interrupted", wall, particle_steps, sim_->state().step - step0);
+    write_summary(failure_ ? "failed" : status == kExitOk ? "completed" : "interrupted", wall, particle_steps,
+                  sim_->state().step - step0);
     out_->close();
+    if (failure_) {
+      std::string also;
+      for (const std::string& c : failure_->also) also += (also.empty() ? "; also broken: " : ", ") + c;
+      std::fprintf(stderr, "augur: the run FAILED at step %lld (t = %.6g s): %s: %s%s; the output up to then is in %s\n",
+                   static_cast<long long>(failure_->step), failure_->time_s, failure_->check.c_str(),
+                   failure_->reason.c_str(), also.c_str(), dir_.c_str());
+    }
     if (status == kExitInterrupted)
       std::fprintf(stderr, "augur: interrupted at step %lld; checkpoint written. Continue with: augur run --resume %s\n",
                    static_cast<long long>(sim_->state().step), dir_.c_str());
@@ -276,6 +296,12 @@ class Runner {
       for (int d = 0; d < 3; ++d) col(n + ".torque_" + xyz[d] + "_Nm", "N m", [load, d] { return load().torque_Nm[d]; });
       col(n + ".work_J", "J", [&E, w] { return E.wall_work_J[w]; });
     }
+    col_names_.clear();
+    col_index_.clear();
+    for (const SeriesColumn& c : cols_) {
+      col_index_.emplace(c.name, col_names_.size());
+      col_names_.push_back(c.name);
+    }
   }
 
   std::vector<io::Column> column_names() const {
@@ -306,6 +332,51 @@ class Runner {
     last_outlet_kg_ = s.ledger.outlet_kg;
     last_row_time_s_ = s.time_s;
     out_->append_row(v);
+    if (first) first_row_ = v;
+    if (!failure_) failure_ = check_health(v);
+  }
+
+  // The health checks of this row (app/health.hpp).
+  std::optional<HealthFailure> check_health(const std::vector<double>& v) {
+    const dem::State& s = sim_->state();
+    HealthRow h;
+    h.step = s.step;
+    h.time_s = s.time_s;
+    h.names = col_names_;
+    h.values = v;
+    h.max_overlap_ratio = row_.r.max_overlap_ratio;
+    h.lost_kg = s.ledger.lost_kg;
+    h.inserted_kg = s.ledger.inserted_kg;
+    const Balance b = energy_balance([this](const std::string& name) { return row_value(first_row_, name); });
+    h.energy_residual_J = b.residual_J;
+    h.energy_gross_J = b.gross_J;
+    // fastest wall surface: v at the axis point plus the turning part, bounded by the reach (dem::Wall::Reach)
+    for (std::size_t w = 0; w < reach_.size() && w < s.walls.size(); ++w) {
+      const dem::WallState& ws = s.walls[w];
+      const dem::Wall::Reach& r = reach_[w];
+      const Vec3 u = rotate(ws.X_WB.q, r.axis), a = ws.X_WB.to_world(r.axis_point);
+      const double w_along = dot(ws.w_WB, u), w_across = norm(ws.w_WB - w_along * u);
+      const double about_axis = norm(ws.velocity_at(a)) + std::fabs(w_along) * r.radial_m +
+                                w_across * std::hypot(r.radial_m, r.axial_m);
+      const double about_origin = norm(ws.v_WBo) + norm(ws.w_WB) * r.origin_m;
+      const double speed = std::min(about_axis, about_origin);
+      if (speed > h.max_speed_m_s) {
+        h.max_speed_m_s = speed;
+        h.fastest = "surface of wall '" + sc_.model.walls[w].name + "'";
+      }
+    }
+    const dem::Particles& P = s.particles;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (const double speed = norm(P.v[i]); speed > h.max_speed_m_s) {
+        h.max_speed_m_s = speed;
+        h.fastest = "particle " + std::to_string(P.id[i]);
+      }
+    return health_.check(h);
+  }
+
+  double row_value(const std::vector<double>& row, const std::string& name) const {
+    const auto it = col_index_.find(name);
+    return it != col_index_.end() && it->second < row.size() ? row[it->second] : 0.0;
   }
 
   void checkpoint() {
@@ -377,6 +448,12 @@ class Runner {
         io::JsonValue::Object{
             {"scenario", sc_.name},
             {"status", status},
+            {"failure", failure_ ? io::JsonValue(io::JsonValue::Object{{"check", failure_->check},
+                                                                      {"reason", failure_->reason},
+                                                                      {"step", failure_->step},
+                                                                      {"time_s", failure_->time_s},
+                                                                      {"also", also_json()}})
+                                 : io::JsonValue(nullptr)},
             {"seed", static_cast<std::int64_t>(sc_.seed)},
             {"threads", opt_.threads},
             {"kernel_path", std::string(isa::native_build() ? "native" : isa::name(sim_->isa_path()))},
@@ -405,7 +482,8 @@ class Runner {
             {"outlets", outlets},
             {"walls_final", walls},
             {"machine", machine_summary(series)},
-            {"energy_balance", energy_balance(series)},
+            {"energy_balance", energy_balance_json(series)},
+            {"health", health_json()},
             {"estimates", estimates_summary()},
             {"state_hash", std::string(hash)}});
     if (backlog > 0.05 * std::max(L.inserted_kg, 1e-30))
@@ -467,63 +545,96 @@ class Runner {
   // change of its series column (so a resumed run gives the same figures):
   // in = electrical energy (or the speed source's work) + work of prescribed
   // moving walls + energy of inserted particles; out = every sink.
-  io::JsonValue energy_balance(const io::SeriesTable& t) {
-    if (t.rows.empty()) return nullptr;
-    auto start = [&](const std::string& name) {
-      const std::size_t i = t.column(name);
-      return i < t.rows.front().size() ? t.rows.front()[i] : 0.0;
-    };
+  // `start` gives a column's value in the first row.
+  struct Balance {
+    io::JsonValue::Object in, out;
+    double in_J = 0, out_J = 0;
+    double residual_J = 0;  // in - out
+    double gross_J = 0;     // the sum of the terms' magnitudes: the energy exchanged
+  };
+  Balance energy_balance(const std::function<double(const std::string&)>& start) const {
     const dem::Energies e = sim_->energies();
     const dem::EnergyLedger& E = sim_->state().energy;
-    io::JsonValue::Object in, out;
-    double sum_in = 0, sum_out = 0;
-    auto term = [](io::JsonValue::Object& o, double& sum, const std::string& key, double v) {
-      o.emplace_back(key, v);
-      sum += v;
+    Balance b;
+    auto term = [&b](bool in, const std::string& key, double v) {
+      (in ? b.in : b.out).emplace_back(key, v);
+      (in ? b.in_J : b.out_J) += v;
+      b.gross_J += std::fabs(v);
     };
     if (coupling_) {
       const machine::ShaftTrainEnergy en = train_->energy();
       if (sc_.machine->drive == "speed") {
-        term(in, sum_in, "drive_work_J", en.motor_work_J - start("motor_work_J"));
+        term(true, "drive_work_J", en.motor_work_J - start("motor_work_J"));
       } else {
-        term(in, sum_in, "electrical_J", electrical_J_ - start("electrical_energy_J"));
-        term(out, sum_out, "motor_loss_J", motor_loss_J_ - start("motor_loss_J"));
+        term(true, "electrical_J", electrical_J_ - start("electrical_energy_J"));
+        term(false, "motor_loss_J", motor_loss_J_ - start("motor_loss_J"));
         if (const auto* dc = std::get_if<machine::DcMotor>(&sc_.machine->motor.motor))  // armature inductance, 0 at the start
-          term(out, sum_out, "motor_magnetic_J", 0.5 * dc->L_armature_H * drive_state_.dc.current_A * drive_state_.dc.current_A);
+          term(false, "motor_magnetic_J", 0.5 * dc->L_armature_H * drive_state_.dc.current_A * drive_state_.dc.current_A);
       }
-      term(out, sum_out, "gear_loss_J", en.gear_loss_J - start("gear_loss_J"));
-      term(out, sum_out, "bearing_loss_J", en.bearing_loss_J - start("bearing_loss_J"));
-      term(out, sum_out, "coupling_loss_J", en.coupling_damping_loss_J + en.clutch_slip_loss_J - start("coupling_loss_J"));
-      term(out, sum_out, "coupling_lag_J", coupling_->coupling_lag_J() - start("coupling_lag_J"));
-      term(out, sum_out, "drive_train_kinetic_change_J", en.kinetic_J - start("train_kinetic_J"));
-      term(out, sum_out, "coupling_spring_change_J", en.coupling_elastic_J - start("coupling_elastic_J"));
+      term(false, "gear_loss_J", en.gear_loss_J - start("gear_loss_J"));
+      term(false, "bearing_loss_J", en.bearing_loss_J - start("bearing_loss_J"));
+      term(false, "coupling_loss_J", en.coupling_damping_loss_J + en.clutch_slip_loss_J - start("coupling_loss_J"));
+      term(false, "coupling_lag_J", coupling_->coupling_lag_J() - start("coupling_lag_J"));
+      term(false, "drive_train_kinetic_change_J", en.kinetic_J - start("train_kinetic_J"));
+      term(false, "coupling_spring_change_J", en.coupling_elastic_J - start("coupling_elastic_J"));
     }
     double walls = 0;  // prescribed moving walls; the coupled wall's work is the drive train's
     for (std::size_t w = 0; w < sc_.model.walls.size(); ++w)
       if (!coupling_ || w != coupling_->params().wall)
         walls += E.wall_work_J[w] - start("wall." + sc_.model.walls[w].name + ".work_J");
-    term(in, sum_in, "moving_walls_J", walls);
-    term(in, sum_in, "inserted_particles_J", E.inserted_J - start("particle_energy_inserted_J"));
-    term(out, sum_out, "contact_normal_damping_J",
+    term(true, "moving_walls_J", walls);
+    term(true, "inserted_particles_J", E.inserted_J - start("particle_energy_inserted_J"));
+    term(false, "contact_normal_damping_J",
          E.pair_normal_J + E.wall_normal_J - start("dissipated_pair_normal_J") - start("dissipated_wall_normal_J"));
-    term(out, sum_out, "contact_tangential_J",
+    term(false, "contact_tangential_J",
          E.pair_tangential_J + E.wall_tangential_J - start("dissipated_pair_tangential_J") - start("dissipated_wall_tangential_J"));
-    term(out, sum_out, "contact_rolling_J",
+    term(false, "contact_rolling_J",
          E.pair_rolling_J + E.wall_rolling_J - start("dissipated_pair_rolling_J") - start("dissipated_wall_rolling_J"));
-    term(out, sum_out, "particle_kinetic_change_J",
+    term(false, "particle_kinetic_change_J",
          e.kinetic_translational_J + e.kinetic_rotational_J - start("kinetic_energy_J") - start("rotational_energy_J"));
-    term(out, sum_out, "particle_potential_change_J", e.gravitational_J - start("potential_energy_J"));
-    term(out, sum_out, "particle_elastic_change_J", e.elastic_J - start("elastic_energy_J"));
-    term(out, sum_out, "discharged_particles_J", E.discharged_J - start("particle_energy_discharged_J"));
-    term(out, sum_out, "lost_particles_J", E.lost_J - start("particle_energy_lost_J"));
-    const double residual = sum_in - sum_out, scale = std::max(std::fabs(sum_in), std::fabs(sum_out));
+    term(false, "particle_potential_change_J", e.gravitational_J - start("potential_energy_J"));
+    term(false, "particle_elastic_change_J", e.elastic_J - start("elastic_energy_J"));
+    term(false, "discharged_particles_J", E.discharged_J - start("particle_energy_discharged_J"));
+    term(false, "lost_particles_J", E.lost_J - start("particle_energy_lost_J"));
+    b.residual_J = b.in_J - b.out_J;
+    return b;
+  }
+  io::JsonValue energy_balance_json(const io::SeriesTable& t) const {
+    if (t.rows.empty()) return nullptr;
+    auto start = [&](const std::string& name) {
+      const std::size_t i = t.column(name);
+      return i < t.rows.front().size() ? t.rows.front()[i] : 0.0;
+    };
+    Balance b = energy_balance(start);
+    const double scale = std::max(std::fabs(b.in_J), std::fabs(b.out_J));
     return io::JsonValue::Object{{"window_s", io::JsonValue::Array{start("time_s"), sim_->state().time_s}},
-                                 {"in_J", in},
-                                 {"out_J", out},
-                                 {"total_in_J", sum_in},
-                                 {"total_out_J", sum_out},
-                                 {"residual_J", residual},
-                                 {"relative_residual", scale > 0 ? residual / scale : 0.0}};
+                                 {"in_J", std::move(b.in)},
+                                 {"out_J", std::move(b.out)},
+                                 {"total_in_J", b.in_J},
+                                 {"total_out_J", b.out_J},
+                                 {"residual_J", b.residual_J},
+                                 {"relative_residual", scale > 0 ? b.residual_J / scale : 0.0},
+                                 {"exchanged_J", b.gross_J},
+                                 {"residual_of_exchanged", b.gross_J > 0 ? b.residual_J / b.gross_J : 0.0}};
+  }
+
+  io::JsonValue also_json() const {
+    io::JsonValue::Array a;
+    for (const std::string& c : failure_->also) a.emplace_back(c);
+    return a;
+  }
+
+  // The health checks' limits and the peaks seen (summary.json "health").
+  io::JsonValue health_json() const {
+    const HealthLimits& l = health_.limits();
+    const HealthPeaks& p = health_.peaks();
+    const double v = health_.speed_limit_m_s();
+    return io::JsonValue::Object{
+        {"max_overlap_ratio", io::JsonValue::Object{{"peak", p.max_overlap_ratio}, {"limit", l.max_overlap_ratio}}},
+        {"lost_fraction", io::JsonValue::Object{{"peak", p.lost_fraction}, {"limit", l.max_lost_fraction}}},
+        {"energy_residual", io::JsonValue::Object{{"peak", p.energy_residual}, {"limit", l.max_energy_residual}}},
+        {"speed_ratio", io::JsonValue::Object{{"peak", p.speed_ratio}, {"limit", l.max_speed_ratio}}},
+        {"speed_limit_m_s", std::isfinite(v) ? io::JsonValue(v) : io::JsonValue(nullptr)}};
   }
 
   // What the transient metrics need beyond the series: drive start, trip and limiter latches.
@@ -643,6 +754,12 @@ class Runner {
   std::vector<SeriesColumn> cols_;
   RowContext row_;
   std::map<std::string, double> steady_;   // window means of machine_summary()
+  std::vector<std::string> col_names_;     // the names of cols_, and each one's index
+  std::map<std::string, std::size_t> col_index_;
+  std::vector<double> first_row_;          // the run's first row: the start of the health check's energy balance
+  std::vector<dem::Wall::Reach> reach_;    // per wall: how far its surface lies from its axis
+  HealthMonitor health_;
+  std::optional<HealthFailure> failure_;
 };
 
 }  // namespace

@@ -1259,6 +1259,13 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     sc.end_s = t.num("end_s", "a simulated duration > 0 (s)", positive);
     double fall = 0;
     for (int k = 0; k < 3; ++k) fall += std::fabs(m.gravity_m_s2[k]) * (m.domain.hi[k] - m.domain.lo[k]);
+    // the fastest prescribed wall surface moves particles as fast (a coupled shaft's speed is checked as it runs)
+    for (const dem::Wall& w : m.walls) {
+      if (w.motion.kind == dem::WallMotion::Kind::rotate)
+        vmax = std::max(vmax, std::fabs(w.motion.omega_rad_s) * w.reach(m.domain.lo, m.domain.hi).radial_m);
+      else if (w.motion.kind == dem::WallMotion::Kind::translate)
+        vmax = std::max(vmax, augur::norm(w.motion.velocity_m_s));
+    }
     const double v_default = std::max({vmax, std::sqrt(2 * fall), 0.1});
     const double v_impact = t.num("impact_speed_m_s", v_default, "a speed > 0 (m/s) for the Hertz contact time", positive);
     sc.step_bound = step_bound(m, rmin, v_impact, std::vector<int>(used.begin(), used.end()));
@@ -1284,6 +1291,10 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
                      [&](double x) { return x > 0 && x <= b.bound_s; });
     }
     if (sc.end_s / m.dt_s > 1e12) t.fail("end_s", "fewer than 1e12 steps");
+    // t_H(v) = t_H(v0) (v0 / v)^(1/5) reaches 10 dt at this speed
+    sc.step_bound.speed_limit_m_s = m.contact.normal == "hooke"
+                                        ? INFINITY
+                                        : b.impact_speed_m_s * std::pow(b.contact_time_s / (10 * m.dt_s), 5);
     const double end = sc.end_s;
     sc.steady_from_s = t.num("steady_from_s", 0.5 * end, "a start of the steady-state window in [0, end_s) (s)",
                              [end](double x) { return x >= 0 && x < end; });
@@ -1299,6 +1310,20 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     sc.snapshot_interval_s = o.num("snapshot_interval_s", sc.end_s / 50, "an interval >= 0 (s; 0: first and last only)", non_negative);
     sc.series_interval_s = o.num("series_interval_s", sc.end_s / 1000, "an interval > 0 (s)", positive);
     o.finish();
+  }
+
+  // health: a run that breaks a limit ends "failed" (app/health.hpp)
+  {
+    Obj h = root.child("health", false);
+    HealthLimits& l = sc.health;
+    const std::string off = " (1e300 switches the check off)";
+    l.max_overlap_ratio = h.num("max_overlap_ratio", l.max_overlap_ratio, "a ratio > 0 of the particle radius" + off, positive);
+    l.max_lost_fraction = h.num("max_lost_fraction", l.max_lost_fraction, "a fraction > 0 of the mass inserted" + off, positive);
+    l.max_energy_residual =
+        h.num("max_energy_residual", l.max_energy_residual, "a fraction > 0 of the energy exchanged" + off, positive);
+    l.max_speed_ratio = h.num("max_speed_ratio", l.max_speed_ratio,
+                              "a ratio > 0 of the speed at which the Hertz contact time is 10 steps" + off, positive);
+    h.finish();
   }
   root.finish();
   return sc;

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "app/estimates.hpp"
+#include "app/health.hpp"
 #include "app/sensors.hpp"
 #include "coupling/shaft_coupling.hpp"
 #include "dem/model.hpp"
@@ -33,6 +34,9 @@ struct StepBound {
   double contact_time_s = 0;    // Hertz t_H = 2.87 (m*^2 / (R* E*^2 v))^(1/5) at the impact speed (Hooke: pi sqrt(m*/k))
   double impact_speed_m_s = 0;  // v used for t_H
   double bound_s = 0;           // largest accepted step: min(0.5 t_R, t_H / 10)
+  // the relative speed at which t_H(v) = 10 dt for the chosen step (t_H ~ v^(-1/5); infinite for Hooke):
+  // the health check of moving walls and particles (app/health.hpp)
+  double speed_limit_m_s = 0;
 };
 
 // The driven shaft: which wall it is, its drive train and its drive.
@@ -75,6 +79,7 @@ struct Scenario {
   std::vector<double> load_cell_tau_s;     // per outlet: load-cell filter time constant
   std::optional<ScrewSpec> screw;          // with a machine turning a screw
   BulkMaterial estimates;                  // the estimates: section (with a screw)
+  HealthLimits health;                     // the health: section: when a run has gone wrong
 };
 
 // Reads and validates a scenario.  `overrides` are "key.path=value" strings

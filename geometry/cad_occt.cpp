@@ -35,6 +35,7 @@
 #include <array>
 #include <cctype>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <cmath>
 #include <cstdint>
@@ -280,6 +281,8 @@ bool write_all(int fd, const char* p, std::size_t n) {
 
 // the child: limits, the work, and the answer on fd: 'M' counts vertices triangles, or 'E' message
 [[noreturn]] void child(int fd, const std::string& path, bool iges, const CadOptions& opt) {
+  // a crash here ends this process only, quietly: no handler of the parent's (a sanitizer's, libFuzzer's) runs
+  for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
   const rlimit cpu{kChildCpu_s, kChildCpu_s};
   setrlimit(RLIMIT_CPU, &cpu);
   if (!kAsan) {  // ASan reserves terabytes of address space: no limit under it

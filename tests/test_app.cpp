@@ -16,11 +16,16 @@
 #include <thread>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "app/runner.hpp"
+#include "app/health.hpp"
+#include "io/run_output.hpp"
 #include "app/scenario.hpp"
 #include "dem/simulation.hpp"
 #include "machine/mass_properties.hpp"
@@ -548,6 +553,9 @@ TEST(Run, ParticleThroughTheHousingIsCountedLost) {
                  "     length_m: 0.1, wall_thickness_m: 0.002, axis_point_m: [0, 0, 0], axis: [0, 0, 1]}}\n");
   text = replace(text, "region: {box: {lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}}", "region: {box: {lo_m: [-0.002, -0.002, 0.048], hi_m: [0.002, 0.002, 0.052]}}");
   text = replace(text, "    count: 300\n", "    count: 1\n");
+  // the lone particle is fired through the housing on purpose: the health checks of lost mass and speed would end
+  // the run (HealthChecks.BlownUpRunsFailWithTheReason); here only the ledger is under test
+  text += "health: {max_lost_fraction: 1e300, max_speed_ratio: 1e300}\n";
   const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
   const double mass = 1000 * M_PI / 6 * 8e-9;
   for (double v : {500.0, 5.0}) {
@@ -705,6 +713,147 @@ TEST(Cli, SigkillDuringARunKeepsItResumable) {
 TEST(CliValidation, SigkillAtFortyPointsKeepsTheRunResumable) {
   const auto [killed, passed] = kill_and_resume("sigkill40", 40);
   EXPECT_EQ(passed, killed);
+}
+
+// --- health checks (issue 8 part 3, item 3) ------------------------------------
+
+// Each check fires on its own breach, names itself and the limit, and a healthy row passes.
+TEST(HealthChecks, EachCheckFiresOnItsBreachOnly) {
+  using augur::app::HealthLimits;
+  using augur::app::HealthMonitor;
+  using augur::app::HealthRow;
+  const std::vector<std::string> names{"time_s", "kinetic_energy_J"};
+  const std::vector<double> good{0.1, 2.0};
+  auto row = [&] {
+    HealthRow r;
+    r.step = 7;
+    r.time_s = 0.1;
+    r.names = names;
+    r.values = good;
+    r.max_overlap_ratio = 0.01;
+    r.lost_kg = 0.001;
+    r.inserted_kg = 1;
+    r.energy_residual_J = 0.01;
+    r.energy_gross_J = 1;
+    r.max_speed_m_s = 1;
+    r.fastest = "surface of wall 'screw'";
+    return r;
+  };
+  HealthMonitor m(HealthLimits{}, 10.0);
+  EXPECT_FALSE(m.check(row()).has_value());
+  struct Breach {
+    const char* check;
+    std::function<void(HealthRow&)> edit;
+    const char* says;
+  };
+  const std::vector<double> nan_row{0.1, NAN};
+  const std::vector<Breach> breaches{
+      {"non_finite", [&](HealthRow& r) { r.values = nan_row; }, "kinetic_energy_J is nan"},
+      {"overlap", [](HealthRow& r) { r.max_overlap_ratio = 0.51; }, "0.51 of the particle radius (health.max_overlap_ratio: 0.5)"},
+      {"lost_mass", [](HealthRow& r) { r.lost_kg = 0.051; }, "5.1 % of the 1 kg inserted"},
+      {"energy_residual", [](HealthRow& r) { r.energy_residual_J = -0.11; }, "misses -0.11 J, 11 %"},
+      {"speed", [](HealthRow& r) { r.max_speed_m_s = 10.5; }, "wall 'screw' moves at 10.5 m/s, over the 10 m/s"},
+  };
+  for (const Breach& b : breaches) {
+    HealthRow r = row();
+    b.edit(r);
+    const auto f = m.check(r);
+    ASSERT_TRUE(f.has_value()) << b.check;
+    EXPECT_EQ(f->check, b.check);
+    EXPECT_NE(f->reason.find(b.says), std::string::npos) << f->reason;
+    EXPECT_EQ(f->step, 7);
+    EXPECT_DOUBLE_EQ(f->time_s, 0.1);
+  }
+  // a limit of 1e300 switches a check off; a Hooke law has no speed limit
+  HealthLimits off;
+  off.max_overlap_ratio = 1e300;
+  HealthMonitor lenient(off, INFINITY);
+  HealthRow r = row();
+  r.max_overlap_ratio = 5;
+  r.max_speed_m_s = 1e9;
+  EXPECT_FALSE(lenient.check(r).has_value());
+  EXPECT_DOUBLE_EQ(lenient.peaks().max_overlap_ratio, 5);
+}
+
+// The speed limit is the speed at which the loader's own Hertz contact time reaches ten steps.
+TEST(HealthChecks, SpeedLimitIsWhereTheHertzTimeIsTenSteps) {
+  const Scenario sc = parse_scenario(kBase, "case.yaml");
+  // the loader's t_H: the smallest particle, m* = m and R* = R, with the pair's E* = E / (2 (1 - nu^2))
+  const double R = 0.001, m = 1000 * 4.0 / 3 * M_PI * R * R * R, E = 5e6 / (2 * (1 - 0.3 * 0.3));
+  const double v = sc.step_bound.speed_limit_m_s;
+  const double tH = 2.87 * std::pow(m * m / (R * E * E * v), 0.2);
+  EXPECT_NEAR(tH, 10 * sc.model.dt_s, 1e-9 * tH);
+  EXPECT_GT(v, sc.step_bound.impact_speed_m_s);  // the step is within its bound at the impact speed
+  // a Hooke law's contact time does not depend on the speed
+  const Scenario hooke = parse_scenario(
+      replace(replace(kBase, "normal: hertz, damping: restitution", "normal: hooke, damping: restitution"),
+              "  default: {friction: 0.5, restitution: 0.5}", "  default: {friction: 0.5, restitution: 0.5, normal_stiffness_N_m: 1000, tangential_stiffness_N_m: 800}"),
+      "case.yaml");
+  EXPECT_TRUE(std::isinf(hooke.step_bound.speed_limit_m_s));
+  // bad limits are one message with file, line, key and value
+  EXPECT_NE(error_of(kBase + "health: {max_overlap_ratio: -1}\n")
+                .find("case.yaml:31: health.max_overlap_ratio: '-1'; expected a ratio > 0 of the particle radius"),
+            std::string::npos)
+      << error_of(kBase + "health: {max_overlap_ratio: -1}\n");
+  EXPECT_NE(error_of(kBase + "health: {max_overlap: 0.3}\n").find("health.max_overlap: unknown key"), std::string::npos);
+}
+
+// Runs that blew up in the reliability report end "failed" with exit 1, the
+// reason, step and time; a healthy run reports its peaks under the limits.
+TEST(HealthChecks, BlownUpRunsFailWithTheReason) {
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
+  const std::string src = AUGUR_SOURCE_DIR;
+  struct Case {
+    const char* name;
+    std::string args;
+    int exit;
+    const char* check;  // "" for a healthy run
+    const char* also;   // another check the failed row broke ("": none asked for)
+  };
+  const std::vector<Case> cases{
+      // the report: "--set machine.drive.nameplate.power_W=1e12 gives a shaft at 1.7e10 rpm ... 1297 of 1590 particles lost"
+      {"motor", src + "/scenarios/screw_startup_dol.yaml --set time.end_s=0.4 --set machine.drive.nameplate.power_W=1e12", 1, "overlap",
+       "speed"},
+      // "a drum at 1e9 rpm loses 97 particles from a closed drum"
+      {"drum", src + "/scenarios/drum.yaml --set time.end_s=0.05 --set machine.drive.rpm=1e9 --set machine.drive.start_s=0.01 "
+               "--set machine.drive.ramp_s=0", 1, "speed", ""},
+      {"healthy", "", 0, "", ""},
+  };
+  const fs::path d = scratch("health");
+  std::ofstream(d / "healthy.yaml") << kBase;
+  for (const Case& c : cases) {
+    const std::string in = c.args.empty() ? (d / "healthy.yaml").string() : c.args;
+    const fs::path out = d / c.name;
+    const int rc = std::system((augur + " run " + in + " --out " + out.string() + " --quiet 2>" + (d / "err.txt").string()).c_str());
+    const std::string err = slurp(d / "err.txt"), sum = slurp(out / "summary.json");
+    ASSERT_TRUE(WIFEXITED(rc)) << c.name;
+    EXPECT_EQ(WEXITSTATUS(rc), c.exit) << c.name << ": " << err;
+    const YAML::Node s = YAML::Load(sum);
+    if (c.exit != 0) {
+      EXPECT_EQ(s["status"].as<std::string>(), "failed") << c.name;
+      EXPECT_EQ(s["failure"]["check"].as<std::string>(), c.check) << c.name << ": " << sum;
+      EXPECT_LT(s["failure"]["time_s"].as<double>(), s["simulated_time_s"].as<double>() + 1e-12) << c.name;
+      EXPECT_NE(err.find("the run FAILED at step " + s["failure"]["step"].as<std::string>()), std::string::npos) << err;
+      // the output up to the failure is valid: the series reads back, the last row is the failed one
+      const augur::io::SeriesTable t = augur::io::read_series_csv(out / "series.csv");
+      ASSERT_FALSE(t.rows.empty());
+      EXPECT_EQ(t.rows.back()[t.column("step")], s["failure"]["step"].as<double>());
+      EXPECT_GE(s["health"]["speed_ratio"]["peak"].as<double>(), 1.0) << sum;
+      if (*c.also) {
+        EXPECT_NE(YAML::Dump(s["failure"]["also"]).find(c.also), std::string::npos) << sum;
+      }
+    } else {
+      EXPECT_EQ(s["status"].as<std::string>(), "completed") << err;
+      EXPECT_TRUE(s["failure"].IsNull());
+      EXPECT_EQ(s["health"]["lost_fraction"]["peak"].as<double>(), 0.0);  // a closed box
+      for (const char* k : {"max_overlap_ratio", "lost_fraction", "energy_residual", "speed_ratio"}) {
+        if (std::string(k) != "lost_fraction") {
+          EXPECT_GT(s["health"][k]["peak"].as<double>(), 0.0) << k;
+        }
+        EXPECT_LT(s["health"][k]["peak"].as<double>(), s["health"][k]["limit"].as<double>()) << k;
+      }
+    }
+  }
 }
 
 }  // namespace
