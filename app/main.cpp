@@ -13,6 +13,7 @@
 #include "app/sweep.hpp"
 #include "app/size.hpp"
 #include "bench/bench.hpp"
+#include "dem/team.hpp"
 #include "dem/isa.hpp"
 #include "geometry/mesh_command.hpp"
 
@@ -30,6 +31,8 @@ commands:
   run SCENARIO.yaml   run a scenario (augur run --help)
   bench settle        settle benchmark, Augur vs LAMMPS side by side (augur bench settle --help)
   bench screw         moving-mesh benchmark, Augur vs LIGGGHTS side by side (augur bench screw --help)
+  bench perlite       the perlite screw conveyor (coupled drive), Augur vs LIGGGHTS (augur bench perlite --help)
+  bench threads       1 and 2 threads with a core busy with another process (augur bench threads --help)
   check SCENARIO.yaml validate a scenario and print the derived time step, without running
   sweep SCENARIO.yaml run a parameter study, --vary KEY=a:b:step ... (augur sweep --help)
   size SCENARIO.yaml  size the drive motor and gearbox of a conveyor (augur size --help)
@@ -51,8 +54,9 @@ options:
   --out DIR          output folder (default: runs/<scenario name>)
   --set key=value    replace a scenario value before validation, e.g. --set time.end_s=0.5
                      or --set materials[0].poisson_ratio=0.25 (repeatable)
-  --threads N        OpenMP threads for the force loops (default 1); same scenario, seed and
-                     thread count give bitwise-identical results
+  --threads N        threads of the step (default: the cores not busy with other processes,
+                     sampled from /proc/stat at the start); same scenario, seed and thread
+                     count give bitwise-identical results, however the threads are scheduled
   --resume DIR       continue an interrupted run from DIR/checkpoint.bin; the result equals
                      an uninterrupted run bitwise (with the same thread count)
   --checkpoint-every S  wall-clock seconds between safety checkpoints (default 600)
@@ -76,6 +80,10 @@ cases:
            plus scaling with particle count and the 2-thread speed-up (augur bench settle --help)
   screw    a screw turning in a bed of 4000 spheres, Augur and LIGGGHTS in the same invocation;
            --coupling SCENARIO adds the drive-train coupling overhead (augur bench screw --help)
+  perlite  the perlite screw conveyor (~10 000 spheres, coupled drive train, output) in Augur and in
+           LIGGGHTS on the same case (augur bench perlite --help)
+  threads  a scenario with 1 and 2 threads, as the machine is and with a core busy with another
+           process: 2 threads must never be slower than one (augur bench threads --help)
 )";
 
 bool is_help(const std::string& a) { return a == "--help" || a == "-h" || a == "help"; }
@@ -136,7 +144,10 @@ int cmd_run(const std::vector<std::string>& a) {
   if (scenario.empty()) throw BadArgs{"give a scenario file: augur run SCENARIO.yaml (see augur run --help)"};
   const augur::app::Scenario sc = augur::app::load_scenario(scenario, sets);
   opt.out_dir = out.empty() ? "runs/" + sc.name : out;
-  if (opt.threads <= 0) opt.threads = 1;
+  if (opt.threads <= 0) {
+    opt.threads = augur::dem::free_cores();
+    std::fprintf(stderr, "augur: %d thread(s), the cores free now (--threads N chooses)\n", opt.threads);
+  }
   std::fprintf(stderr, "augur: %s: %zu fill(s), dt = %.4g s (bound %.4g s), %.4g s simulated -> %s\n", scenario.c_str(),
                sc.fills.size(), sc.model.dt_s, sc.step_bound.bound_s, sc.end_s, opt.out_dir.c_str());
   return augur::app::run_scenario(sc, opt);
@@ -191,6 +202,8 @@ int cmd_bench(const std::vector<std::string>& a) {
   }
   if (a[0] == "settle") return augur::bench::settle_command(std::vector<std::string>(a.begin() + 1, a.end()));
   if (a[0] == "screw") return augur::bench::screw_command(std::vector<std::string>(a.begin() + 1, a.end()));
+  if (a[0] == "threads") return augur::bench::threads_command(std::vector<std::string>(a.begin() + 1, a.end()));
+  if (a[0] == "perlite") return augur::bench::perlite_command(std::vector<std::string>(a.begin() + 1, a.end()));
   throw BadArgs{"unknown benchmark '" + a[0] + "' (see augur bench --help)"};
 }
 

@@ -228,13 +228,15 @@ class Runner {
     }
     // the particles' energy ledger (dem/model.hpp EnergyLedger), integrals since the start
     const dem::EnergyLedger& E = s.energy;
-    col("dissipated_J", "J", [&E] { return E.dissipated_J(); });
-    col("dissipated_pair_normal_J", "J", [&E] { return E.pair_normal_J; });
-    col("dissipated_pair_tangential_J", "J", [&E] { return E.pair_tangential_J; });
-    col("dissipated_pair_rolling_J", "J", [&E] { return E.pair_rolling_J; });
-    col("dissipated_wall_normal_J", "J", [&E] { return E.wall_normal_J; });
-    col("dissipated_wall_tangential_J", "J", [&E] { return E.wall_tangential_J; });
-    col("dissipated_wall_rolling_J", "J", [&E] { return E.wall_rolling_J; });
+    if (sc_.model.energy_tally) {  // output.energy_balance: the contact dissipation is tallied
+      col("dissipated_J", "J", [&E] { return E.dissipated_J(); });
+      col("dissipated_pair_normal_J", "J", [&E] { return E.pair_normal_J; });
+      col("dissipated_pair_tangential_J", "J", [&E] { return E.pair_tangential_J; });
+      col("dissipated_pair_rolling_J", "J", [&E] { return E.pair_rolling_J; });
+      col("dissipated_wall_normal_J", "J", [&E] { return E.wall_normal_J; });
+      col("dissipated_wall_tangential_J", "J", [&E] { return E.wall_tangential_J; });
+      col("dissipated_wall_rolling_J", "J", [&E] { return E.wall_rolling_J; });
+    }
     col("particle_energy_inserted_J", "J", [&E] { return E.inserted_J; });
     col("particle_energy_discharged_J", "J", [&E] { return E.discharged_J; });
     col("particle_energy_lost_J", "J", [&E] { return E.lost_J; });
@@ -469,6 +471,12 @@ class Runner {
   // moving walls + energy of inserted particles; out = every sink.
   io::JsonValue energy_balance(const io::SeriesTable& t) {
     if (t.rows.empty()) return nullptr;
+    // without the tally (output.energy_balance: false, the default) the contact
+    // dissipation is not known, so no balance is claimed
+    if (!sc_.model.energy_tally)
+      return io::JsonValue::Object{{"tallied", false},
+                                   {"note", "the contact dissipation is not tallied; set output.energy_balance: true "
+                                            "(or --set output.energy_balance=true) for the energy balance"}};
     auto start = [&](const std::string& name) {
       const std::size_t i = t.column(name);
       return i < t.rows.front().size() ? t.rows.front()[i] : 0.0;

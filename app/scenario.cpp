@@ -1295,6 +1295,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     Obj o = root.child("output", false);
     sc.snapshot_interval_s = o.num("snapshot_interval_s", sc.end_s / 50, "an interval >= 0 (s; 0: first and last only)", non_negative);
     sc.series_interval_s = o.num("series_interval_s", sc.end_s / 1000, "an interval > 0 (s)", positive);
+    // the contact-dissipation tally of the energy balance (a force kernel of its own, ~10 % slower)
+    sc.model.energy_tally = o.boolean("energy_balance", false);
     o.finish();
   }
   root.finish();

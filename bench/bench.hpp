@@ -23,6 +23,16 @@ int settle_command(const std::vector<std::string>& args);
 // with --coupling SCENARIO also the coupling overhead.  Same return codes.
 int screw_command(const std::vector<std::string>& args);
 
+// `augur bench threads [options]`: a scenario with 1 and N threads, on the
+// machine as it is and with other processes keeping cores busy; N threads
+// must never be slower than one, and give the same state hash either way.
+int threads_command(const std::vector<std::string>& args);
+
+// `augur bench perlite [options]`: the perlite screw conveyor scenario, coupled
+// drive and output, in Augur and in LIGGGHTS on the same case (generated from
+// the scenario, from Augur's state at the window's start).
+int perlite_command(const std::vector<std::string>& args);
+
 // The settle phase of the screw case (screw at rest): the start of both codes' runs.
 ScrewStart settle_screw_bed(const ScrewCase& c);
 

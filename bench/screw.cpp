@@ -22,6 +22,7 @@
 #include "bench/bench.hpp"
 #include "bench/common.hpp"
 #include "bench/screw_case.hpp"
+#include "bench/two_body.hpp"
 #include "dem/simulation.hpp"
 #include "geometry/mesh_io.hpp"
 
@@ -58,6 +59,7 @@ const char* kHelp =
     "  --repeat R           rounds of both runs; the fastest counts (1)\n"
     "  --seed S             random seed of the fill\n"
     "  --skip-liggghts      Augur only\n"
+    "  --energy-tally       Augur tallies the contact dissipation (the energy balance's kernel)\n"
     "  --liggghts PATH      the LIGGGHTS binary (liggghts)\n"
     "  --keep DIR           write the LIGGGHTS input, data, mesh and log into DIR and keep them\n"
     "  --coupling FILE.yaml also time FILE (a scenario with a machine section) shortened to --coupling-end,\n"
@@ -106,6 +108,7 @@ int parse(const std::vector<std::string>& args, Options& o) {
     else if (a == "--repeat") { if (!integer(v, 1)) return 2; o.repeat = static_cast<int>(v); }
     else if (a == "--seed") { if (!integer(v, 1)) return 2; o.c.seed = static_cast<std::uint64_t>(v); }
     else if (a == "--skip-liggghts") o.skip_liggghts = true;
+    else if (a == "--energy-tally") o.c.energy_tally = true;
     else if (a == "--liggghts") { if (!value(o.liggghts)) return 2; }
     else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
     else if (a == "--out") { if (!value(o.out)) return 2; }
@@ -244,132 +247,19 @@ Result run_liggghts(const ScrewCase& c, const ScrewStart& s, const Options& o) {
 
 // ---- two-body checks: the contact laws of both codes, before trusting the comparison ----
 
-// One or two spheres of the case's material, no gravity, optionally against a
-// flat two-triangle mesh in the plane z = kPlaneZ; the velocities after `steps` steps.
-struct TwoBody {
-  const char* name;
-  std::vector<Vec3> x, v;
-  bool mesh = false;
-  std::int64_t steps = 400;
-};
-constexpr double kBoxM = 0.1, kPlaneZ = 0.01;
-
-dem::TriMesh check_plane() {
-  return dem::TriMesh({{0, 0, kPlaneZ}, {kBoxM, 0, kPlaneZ}, {kBoxM, kBoxM, kPlaneZ}, {0, kBoxM, kPlaneZ}},
-                      {{0, 1, 2}, {0, 2, 3}});
-}
-
-std::vector<TwoBody> two_body_cases(const ScrewCase& c) {
-  const double r = 0.5 * c.diameter_m, gap = 1e-4;
-  const Vec3 above{0.03, 0.06, kPlaneZ + r + gap};  // over the inside of a triangle
-  return {{"pair head-on, 1 m/s: e", {{0.05, 0.05, 0.05}, {0.05, 0.05, 0.05 + 2 * r + gap}}, {{0, 0, 0.5}, {0, 0, -0.5}}},
-          {"mesh head-on, 1 m/s: e", {above}, {{0, 0, -1}}, true},
-          {"mesh 45 deg, (1, 0, -1) m/s: rebound v_x (m/s), omega_y (rad/s)", {above}, {{1, 0, -1}}, true}};
-}
-
-// velocities and angular velocities after the run
-struct TwoBodyOut {
-  std::vector<Vec3> v, w;
-  bool ok = false;
-};
-
-TwoBodyOut two_body_augur(const ScrewCase& c, const TwoBody& tb) {
-  dem::Model m = screw_model(c, false);
-  m.walls.clear();
-  m.gravity_m_s2 = {};
-  m.domain.lo = {0, 0, 0};
-  m.domain.hi = {kBoxM, kBoxM, kBoxM};
-  if (tb.mesh) m.walls.push_back(dem::Wall::from_mesh("plane", std::make_shared<dem::TriMesh>(check_plane()), 0));
-  dem::Simulation sim(std::move(m), c.seed);
-  for (std::size_t i = 0; i < tb.x.size(); ++i) sim.add_particle(0, 0.5 * c.diameter_m, tb.x[i], tb.v[i]);
-  sim.run(tb.steps);
-  TwoBodyOut o;
-  // particles are reordered by cell at list builds: sort back by height
-  std::vector<std::size_t> idx(tb.x.size());
-  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  const dem::Particles& P = sim.state().particles;
-  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return P.x[a].z < P.x[b].z; });
-  for (std::size_t i : idx) {
-    o.v.push_back(P.v[i]);
-    o.w.push_back(P.omega[i]);
-  }
-  o.ok = true;
-  return o;
-}
-
-TwoBodyOut two_body_liggghts(const ScrewCase& c, const TwoBody& tb, const Options& opt, const std::string& tag) {
-  TwoBodyOut o;
-  WorkDir dir(opt.keep_dir.empty() ? "" : opt.keep_dir + "/" + tag, "twobody");
-  if (!dir.ok()) return o;
-  {
-    std::ofstream f(dir.file("data.tb"));
-    f.precision(17);
-    f << "two-body check (augur bench screw)\n\n" << tb.x.size() << " atoms\n1 atom types\n\n0 " << kBoxM
-      << " xlo xhi\n0 " << kBoxM << " ylo yhi\n0 " << kBoxM << " zlo zhi\n\nAtoms\n\n";
-    for (std::size_t i = 0; i < tb.x.size(); ++i)
-      f << i + 1 << " 1 " << c.diameter_m << " " << c.density_kg_m3 << " " << tb.x[i].x << " " << tb.x[i].y << " "
-        << tb.x[i].z << "\n";
-    f << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < tb.v.size(); ++i)
-      f << i + 1 << " " << tb.v[i].x << " " << tb.v[i].y << " " << tb.v[i].z << " 0 0 0\n";
-  }
-  if (tb.mesh) geometry::write_stl_ascii(check_plane(), dir.file("plane.stl"), "plane");
-  {
-    std::ofstream f(dir.file("in.tb"));
-    f.precision(10);
-    f << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
-      << "units si\nread_data data.tb\nneighbor " << c.skin_m << " bin\nneigh_modify delay 0\n"
-      << "fix m1 all property/global youngsModulus peratomtype " << c.youngs_modulus_Pa << "\n"
-      << "fix m2 all property/global poissonsRatio peratomtype " << c.poisson_ratio << "\n"
-      << "fix m3 all property/global coefficientRestitution peratomtypepair 1 " << c.restitution << "\n"
-      << "fix m4 all property/global coefficientFriction peratomtypepair 1 " << c.friction << "\n"
-      << "pair_style gran model hertz tangential history\npair_coeff * *\ntimestep " << c.dt_s << "\n";
-    if (tb.mesh)
-      f << "fix plane all mesh/surface file plane.stl type 1\n"
-        << "fix planewall all wall/gran model hertz tangential history mesh n_meshes 1 meshes plane\n";
-    // fix print evaluates at the last step of the run, where the computes are current
-    f << "fix integr all nve/sphere\n"
-      << "compute wy all property/atom omegay\ncompute swy all reduce sum c_wy\nvariable swy equal c_swy\n";
-    std::string line = "AUGUR_WY ${swy}";
-    for (std::size_t i = 1; i <= tb.x.size(); ++i) {
-      f << "variable vx" << i << " equal vx[" << i << "]\nvariable vz" << i << " equal vz[" << i << "]\n"
-        << "variable z" << i << " equal z[" << i << "]\n";
-      line += " AUGUR_V ${z" + std::to_string(i) + "} ${vx" + std::to_string(i) + "} ${vz" + std::to_string(i) + "}";
-    }
-    f << "fix out all print " << tb.steps << " \"" << line << "\" screen yes\nrun " << tb.steps << "\n";
-  }
-  const std::string cmd = "cd '" + dir.path() + "' && OMP_NUM_THREADS=1 stdbuf -oL " + opt.liggghts +
-                          " -in in.tb -log log.tb > screen.txt 2>&1";
-  if (std::system(cmd.c_str()) != 0) return o;
-  std::ifstream log(dir.file("screen.txt"));
-  std::string line;
-  std::vector<std::pair<double, Vec3>> rows;  // (z, v) to sort by height as on the Augur side
-  double wy = 0;
-  while (std::getline(log, line)) {
-    if (line.rfind("AUGUR_WY ", 0) != 0) continue;
-    std::istringstream in(line.substr(9));
-    in >> wy;
-    rows.clear();
-    std::string key;
-    double z = 0, vx = 0, vz = 0;
-    while (in >> key >> z >> vx >> vz) rows.push_back({z, {vx, 0, vz}});
-  }
-  if (rows.size() != tb.x.size()) return o;
-  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& r : rows) {
-    o.v.push_back(r.second);
-    o.w.push_back({0, rows.size() == 1 ? wy : 0, 0});
-  }
-  o.ok = true;
-  return o;
-}
-
-// "e" for head-on cases, "v_x, omega_y" for the oblique one
-std::string two_body_figure(const TwoBody& tb, const TwoBodyOut& o) {
-  if (!o.ok) return "failed";
-  if (tb.x.size() == 2) return fmt("%.5f", (o.v[1].z - o.v[0].z) / (tb.v[0].z - tb.v[1].z));
-  if (tb.v[0].x == 0) return fmt("%.5f", -o.v[0].z / tb.v[0].z);
-  return fmt("%.4f", o.v[0].x) + ", " + fmt("%.1f", o.w[0].y);
+TwoBodyMaterial two_body_material(const ScrewCase& c) {
+  TwoBodyMaterial m;
+  m.model = screw_model(c, false);
+  m.diameter_m = c.diameter_m;
+  std::ostringstream s;
+  s.precision(10);
+  s << "fix m1 all property/global youngsModulus peratomtype " << c.youngs_modulus_Pa << "\n"
+    << "fix m2 all property/global poissonsRatio peratomtype " << c.poisson_ratio << "\n"
+    << "fix m3 all property/global coefficientRestitution peratomtypepair 1 " << c.restitution << "\n"
+    << "fix m4 all property/global coefficientFriction peratomtypepair 1 " << c.friction << "\n";
+  m.liggghts_properties = s.str();
+  m.liggghts_model = "model hertz tangential history";
+  return m;
 }
 
 void keep_fastest(Result& best, const Result& r) {
@@ -406,9 +296,12 @@ int screw_command(const std::vector<std::string>& args) {
     out("two-body checks (no gravity, dt " + fmt("%.3g", c.dt_s * 1e6) + " us, the case's material):\n\n"
         "| test | Augur | LIGGGHTS |\n|---|---:|---:|\n");
     int k = 0;
-    for (const TwoBody& tb : two_body_cases(c))
-      out(std::string("| ") + tb.name + " | " + two_body_figure(tb, two_body_augur(c, tb)) + " | " +
-          two_body_figure(tb, two_body_liggghts(c, tb, o, "twobody" + std::to_string(k++))) + " |\n");
+    const TwoBodyMaterial mat = two_body_material(c);
+    for (const TwoBody& tb : standard_two_body_cases(c.diameter_m)) {
+      const std::string keep = o.keep_dir.empty() ? "" : o.keep_dir + "/twobody" + std::to_string(k++);
+      out("| " + tb.name + " | " + two_body_figure(tb, two_body_augur(mat, tb)) + " | " +
+          two_body_figure(tb, two_body_liggghts(mat, tb, o.liggghts, keep)) + " |\n");
+    }
     out("\n");
   }
   ScrewStart start;
@@ -460,7 +353,8 @@ int screw_command(const std::vector<std::string>& args) {
         fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.10 ? "agrees within" : "DIFFERS by more than") + " 10 %: " +
         fmt("%.1f %%", 100 * dt) + "; LIGGGHTS " + std::to_string(l.list_builds) + " list builds\n");
   }
-  out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, state hash " +
+  out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, energy tally " +
+      (c.energy_tally ? "on" : "off") + ", state hash " +
       hex_hash(a.hash) + (o.repeat > 1 ? (same ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");
   if (!o.coupling_scenario.empty()) {
     const int rc = coupling_overhead(o.coupling_scenario, o.coupling_end_s, o.coupling_feed, o.repeat, out);

@@ -31,6 +31,7 @@ geometry::ScrewParams screw_params(const ScrewCase& c) {
 
 dem::Model screw_model(const ScrewCase& c, bool turning) {
   dem::Model m;
+  m.energy_tally = c.energy_tally;
   dem::Material mat{"grains", c.youngs_modulus_Pa, c.poisson_ratio, c.density_kg_m3};
   dem::Interaction in;
   in.friction = c.friction;

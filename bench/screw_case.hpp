@@ -37,6 +37,7 @@ struct ScrewCase {
   double box_length_m = 0.24, box_half_width_m = 0.034, box_z_lo_m = -0.034, box_z_hi_m = 0.06;
   double lattice_jitter_m = 0.25e-3;
   std::uint64_t seed = 20261213;
+  bool energy_tally = false;             // tally the contact dissipation (Model::energy_tally)
 
   double omega_rad_s() const;            // rotation speed about rotation_axis()
   Vec3 rotation_axis() const { return {-1, 0, 0}; }

@@ -42,6 +42,7 @@ struct Options {
   std::int64_t scaling_steps = 1000;  // (a third of it from 5e5 particles on)
   int repeat = 2;                      // rounds of every run; the fastest counts
   bool skip_lammps = false;
+  bool energy_tally = false;
   std::string lmp = "lmp";
   std::string out;
   std::string keep_dir;               // keep the LAMMPS files here
@@ -67,6 +68,7 @@ const char* kHelp =
     "  --repeat R          rounds of every run (Augur, LAMMPS, each scaling N); the fastest counts (2)\n"
     "  --seed S            random seed of the fill\n"
     "  --skip-lammps       Augur only\n"
+    "  --energy-tally      Augur tallies the contact dissipation (the energy balance's kernel)\n"
     "  --lmp PATH          the LAMMPS binary (lmp)\n"
     "  --keep DIR          write the LAMMPS input, data, log and dump into DIR and keep them\n"
     "  --out FILE.md       also write the tables as Markdown\n"
@@ -105,6 +107,7 @@ int parse(const std::vector<std::string>& args, Options& o) {
     else if (a == "--repeat") { if (!integer(v, 1)) return 2; o.repeat = static_cast<int>(v); }
     else if (a == "--seed") { if (!integer(v, 0)) return 2; o.seed = static_cast<std::uint64_t>(v); }
     else if (a == "--skip-lammps") o.skip_lammps = true;
+    else if (a == "--energy-tally") o.energy_tally = true;
     else if (a == "--lmp") { if (!value(o.lmp)) return 2; }
     else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
     else if (a == "--out") { if (!value(o.out)) return 2; }
@@ -465,6 +468,7 @@ int settle_command(const std::vector<std::string>& args) {
   if (o.steps > 0 && o.dilute_steps < 0) c.dilute_steps = c.steps / 4;
   c.dilute_steps = std::min(c.dilute_steps, c.steps);
   if (o.seed) c.seed = o.seed;
+  c.energy_tally = o.energy_tally;
   if (!o.skip_lammps && !program_available(o.lmp)) {
     std::fprintf(stderr, "augur bench settle: LAMMPS ('%s') not found; install it (Debian: apt-get install lammps), "
                          "give --lmp PATH, or run with --skip-lammps\n", o.lmp.c_str());
@@ -548,7 +552,7 @@ int settle_command(const std::vector<std::string>& args) {
     char hash[32];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(a1.hash));
     out("\nAugur: " + std::to_string(a1.list_builds) + " list builds, " + std::to_string(a1.contacts) +
-        " pair contacts at the end, state hash " + hash +
+        " pair contacts at the end, energy tally " + (c.energy_tally ? "on" : "off") + ", state hash " + hash +
         (o.repeat > 1 ? (same1 ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");
   }
   if (!o.skip_lammps) {

@@ -16,6 +16,7 @@ double SettleCase::particle_volume_m3() const { return std::numbers::pi / 6.0 * 
 
 dem::Model settle_model(const SettleCase& c) {
   dem::Model m;
+  m.energy_tally = c.energy_tally;
   dem::Material mat{"settle", c.youngs_modulus_Pa, c.poisson_ratio, c.density_kg_m3};
   dem::Interaction in;
   in.friction = c.friction;

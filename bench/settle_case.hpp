@@ -28,6 +28,7 @@ struct SettleCase {
   double velocity_jitter_m_s = 0.05;     // uniform in [-j, j] per axis
   double height_m = 0.04;                // box height (16 lattice layers fit)
   std::uint64_t seed = 20261213;
+  bool energy_tally = false;           // tally the contact dissipation (Model::energy_tally)
 
   // lateral side of the square box: 40 mm for 4096 particles, scaled with the
   // count at constant height (the bed height is the same for every count)

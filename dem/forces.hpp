@@ -1,12 +1,15 @@
 // The contact force loop, compiled once per contact law (see contact/registry.cpp).
 //
-// Threads own contiguous ranges of particles [row_begin[t], row_begin[t+1]).
-// A pair (i, j > i) adds to j directly when j is in the same range, otherwise
-// into the thread's side buffer, which is summed in thread order afterwards:
-// the result depends on the thread count but never on scheduling.
+// The rows are split into chunks, contiguous ranges [row_begin[c], row_begin[c+1])
+// whose number depends on the thread count only; any member of the team
+// (dem/team.hpp) runs any chunk.  A pair (i, j > i) adds to j directly when j
+// is in the same chunk, otherwise into the chunk's side buffer, which is
+// summed in chunk order afterwards: the result depends on the thread count but
+// never on scheduling.  One chunk (one thread) has no side buffer.
+//
+// kTally: the contact dissipation (EnergyLedger) is tallied; compiled out
+// otherwise (only the energy balance asks for it).
 #pragma once
-
-#include <omp.h>
 
 #include <algorithm>
 
@@ -14,47 +17,127 @@
 #include "dem/isa.hpp"
 #include "dem/mesh_contact.hpp"
 #include "dem/model.hpp"
+#include "dem/team.hpp"
 
 namespace augur::dem::detail {
 
-// Contact between particle i (centre c, possibly a periodic image) and wall w at `touch`.
-template <class Law>
-inline void wall_contact(const Model& model, State& st, std::size_t i, const Vec3& c, std::size_t entry,
-                         const Wall& w, const WallState& ws, const WallTouch& touch, Vec3& fi, Vec3& ti,
-                         WallLoad& load, Workspace::Thread& th) {
-  const Particles& P = st.particles;
+// Touching wall contacts, gathered like the pairs (PairBatch below): the
+// kinematics when a contact is found, the law over the batch in one vector
+// loop, the results added in the order found.  A particle's wall forces are
+// summed in that order into its row sums (fi, ti), which are added to the
+// particle once its row has ended, before the next pair batch is added
+// (flush with close_row): the same sums, in the same order, as evaluating
+// one contact at a time.
+struct WallBatch {
+  static constexpr int kSize = 32;
+  int n = 0;
+  std::uint32_t i[kSize], wall[kSize];
+  std::int64_t entry[kSize];                     // wall-list slot (history)
+  const PairCoeffs* pc[kSize];
+  double nx[kSize], ny[kSize], nz[kSize], delta[kSize];     // normal (wall -> centre), overlap
+  double vx[kSize], vy[kSize], vz[kSize], wx[kSize], wy[kSize], wz[kSize];  // contact-point velocity, spin, relative to the wall
+  double m[kSize], inv_m[kSize], r[kSize], arm[kSize];
+  double cx[kSize], cy[kSize], cz[kSize];        // centre (image): the torque about the wall's moment point
+  Vec3 xi[kSize], m_roll[kSize];                 // history, copied in and out
+  double fx[kSize], fy[kSize], fz[kSize], tx[kSize], ty[kSize], tz[kSize];  // force on the particle, torque about its centre
+  double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
+  // the row whose sums are open across flushes
+  std::int64_t row = -1;
+  Vec3 fi, ti;
+};
+
+template <class Law, bool kTally>
+void evaluate_walls(WallBatch& __restrict bt, double dt) {
+  const int n = bt.n;
+#pragma GCC ivdep
+  for (int c = 0; c < n; ++c) {
+    ContactKinematics k;
+    k.n = {bt.nx[c], bt.ny[c], bt.nz[c]};
+    k.delta = bt.delta[c];
+    k.inv_delta = k.delta > 0.0 ? 1.0 / k.delta : 0.0;
+    k.v_rel = {bt.vx[c], bt.vy[c], bt.vz[c]};
+    k.w_rel = {bt.wx[c], bt.wy[c], bt.wz[c]};
+    k.m_eff = bt.m[c];
+    k.inv_m_eff = bt.inv_m[c];
+    k.r_eff = bt.r[c];
+    if constexpr (Law::kNeedsInertia) k.i_eff = 1.4 * bt.m[c] * bt.r[c] * bt.r[c];
+    ContactHistory h;
+    if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
+    if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
+    const ContactForce cf = Law::eval(*bt.pc[c], k, dt, h);
+    const Vec3 tc = bt.arm[c] * cross(cf.f_t, k.n) + cf.m_roll;  // torque about the centre
+    bt.fx[c] = cf.force.x, bt.fy[c] = cf.force.y, bt.fz[c] = cf.force.z;
+    bt.tx[c] = tc.x, bt.ty[c] = tc.y, bt.tz[c] = tc.z;
+    if constexpr (kTally) bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
+  }
+}
+
+// The batch's wall contacts: evaluated, added to their rows' sums and the
+// walls' loads in order, history stored back; close_row: the last row has
+// ended, its sums are added to the particle.
+template <class Law, bool kTally>
+void flush_walls(WallBatch& bt, double dt, State& st, const Workspace& ws, Workspace::Chunk& th, bool close_row) {
+  Particles& P = st.particles;
   WallList& L = st.wall_contacts;
+  evaluate_walls<Law, kTally>(bt, dt);
+  auto close = [&] {
+    if (bt.row < 0) return;
+    P.f[bt.row] += bt.fi;
+    P.torque[bt.row] += bt.ti;
+    bt.row = -1;
+  };
+  for (int c = 0; c < bt.n; ++c) {
+    if (static_cast<std::int64_t>(bt.i[c]) != bt.row) {
+      close();
+      bt.row = bt.i[c];
+      bt.fi = bt.ti = {};
+    }
+    const Vec3 f{bt.fx[c], bt.fy[c], bt.fz[c]}, tc{bt.tx[c], bt.ty[c], bt.tz[c]};
+    bt.fi += f;
+    bt.ti += tc;
+    WallLoad& load = th.wall_loads[bt.wall[c]];
+    load.force_N -= f;
+    load.torque_Nm -= cross(Vec3{bt.cx[c], bt.cy[c], bt.cz[c]} - ws.wall_moment_point[bt.wall[c]], f) + tc;
+    if constexpr (kTally) {
+      th.dissipated_J[3] += bt.d_n[c];
+      th.dissipated_J[4] += bt.d_t[c];
+      th.dissipated_J[5] += bt.d_r[c];
+    }
+    ++th.wall_contacts;
+    th.max_overlap_ratio = std::max(th.max_overlap_ratio, bt.delta[c] / bt.r[c]);
+    if constexpr (Law::kTangentialHistory) L.xi[bt.entry[c]] = bt.xi[c];
+    if constexpr (Law::kRollingHistory) L.m_roll[bt.entry[c]] = bt.m_roll[c];
+  }
+  bt.n = 0;
+  if (close_row) close();
+}
+
+// Queues the contact between particle i (centre c, possibly a periodic image)
+// and wall w at `touch` (flushing the batch first if it is full: the row stays open).
+template <class Law, bool kTally>
+inline void wall_contact(const Model& model, State& st, const Workspace& ws, Workspace::Chunk& th, WallBatch& bt,
+                         std::size_t i, const Vec3& c, std::size_t entry, std::uint32_t wall, const WallState& wst,
+                         const WallTouch& touch) {
+  if (bt.n == WallBatch::kSize) flush_walls<Law, kTally>(bt, model.dt_s, st, ws, th, false);
+  const Particles& P = st.particles;
+  const WallList& L = st.wall_contacts;
   const double R = P.radius[i];
-  const double delta = R - touch.gap;
   const double arm = touch.gap;  // centre to contact point
-  ContactKinematics k;
-  k.n = touch.n;
-  k.delta = delta;
-  k.inv_delta = delta > 0.0 ? 1.0 / delta : 0.0;
-  k.v_rel = P.v[i] - cross(arm * P.omega[i], k.n) - ws.velocity_at(touch.point);
-  k.w_rel = P.omega[i] - ws.w_WB;
-  k.m_eff = P.mass[i];
-  k.inv_m_eff = P.inv_mass[i];
-  k.r_eff = R;
-  if constexpr (Law::kNeedsInertia) k.i_eff = 1.4 * P.mass[i] * R * R;
-  ContactHistory h;
-  if constexpr (Law::kTangentialHistory) h.xi = &L.xi[entry];
-  if constexpr (Law::kRollingHistory) h.m_roll = &L.m_roll[entry];
-  const PairCoeffs& pc = model.materials.pair(P.material[i], w.material);
-  const ContactForce cf = Law::eval(pc, k, model.dt_s, h);
-  const Vec3 tc = arm * cross(cf.f_t, k.n) + cf.m_roll;  // torque about the centre
-  fi += cf.force;
-  ti += tc;
-  const Quat& q = ws.X_WB.q;  // unturned body frame (every fixed wall): no rotation
-  const Vec3 M = q.w != 1.0 || q.x != 0.0 || q.y != 0.0 || q.z != 0.0 ? ws.X_WB.to_world(w.moment_point)
-                                                                      : ws.X_WB.p + w.moment_point;
-  load.force_N -= cf.force;
-  load.torque_Nm -= cross(c - M, cf.force) + tc;
-  th.dissipated_J[3] += cf.d_n;
-  th.dissipated_J[4] += cf.d_t;
-  th.dissipated_J[5] += cf.d_r;
-  ++th.wall_contacts;
-  th.max_overlap_ratio = std::max(th.max_overlap_ratio, delta / R);
+  const Vec3 v_rel = P.v[i] - cross(arm * P.omega[i], touch.n) - wst.velocity_at(touch.point);
+  const Vec3 w_rel = P.omega[i] - wst.w_WB;
+  const int q = bt.n++;
+  bt.i[q] = static_cast<std::uint32_t>(i);
+  bt.wall[q] = wall;
+  bt.entry[q] = static_cast<std::int64_t>(entry);
+  bt.pc[q] = &model.materials.pair(P.material[i], model.walls[wall].material);
+  bt.nx[q] = touch.n.x, bt.ny[q] = touch.n.y, bt.nz[q] = touch.n.z;
+  bt.delta[q] = R - touch.gap;
+  bt.vx[q] = v_rel.x, bt.vy[q] = v_rel.y, bt.vz[q] = v_rel.z;
+  bt.wx[q] = w_rel.x, bt.wy[q] = w_rel.y, bt.wz[q] = w_rel.z;
+  bt.m[q] = P.mass[i], bt.inv_m[q] = P.inv_mass[i], bt.r[q] = R, bt.arm[q] = arm;
+  bt.cx[q] = c.x, bt.cy[q] = c.y, bt.cz[q] = c.z;
+  if constexpr (Law::kTangentialHistory) bt.xi[q] = L.xi[entry];
+  if constexpr (Law::kRollingHistory) bt.m_roll[q] = L.m_roll[entry];
 }
 
 inline void clear_history(WallList& L, std::size_t e) {
@@ -79,24 +162,25 @@ inline void carry_patch_history(WallList& L, std::size_t k0, std::size_t k1, con
   }
 }
 
-template <class Law>
-void wall_forces(const Model& model, State& st, Workspace& ws, Workspace::Thread& th, std::size_t i) {
+// The wall contacts of particle i: found, and queued in bt.
+template <class Law, bool kTally>
+void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::Chunk& th, Workspace::Member& me,
+                 WallBatch& bt, std::size_t i) {
   Particles& P = st.particles;
   WallList& L = st.wall_contacts;
   const std::int64_t b = L.offset[i], e = L.offset[i + 1];
   if (b == e) return;
-  Vec3 fi, ti;
   const double R = P.radius[i];
   for (std::int64_t k = b; k < e;) {
     const std::uint32_t code = L.wall[k];
-    const Wall& w = model.walls[code & kIndexMask];
-    const WallState& wst = st.walls[code & kIndexMask];
+    const std::uint32_t wi = code & kIndexMask;
+    const Wall& w = model.walls[wi];
+    const WallState& wst = st.walls[wi];
     const Vec3 c = P.x[i] + ws.image_shift[code >> kImageShift];
-    WallLoad& load = th.wall_loads[code & kIndexMask];
     if (w.kind != Wall::Kind::mesh) {
       const WallTouch touch = touch_analytic(w, wst, c);
       if (touch.gap < R && touch.gap > -R) {
-        wall_contact<Law>(model, st, i, c, static_cast<std::size_t>(k), w, wst, touch, fi, ti, load, th);
+        wall_contact<Law, kTally>(model, st, ws, th, bt, i, c, static_cast<std::size_t>(k), wi, wst, touch);
         L.active[k] = 1;
       } else if (L.active[k]) {
         clear_history(L, static_cast<std::size_t>(k));
@@ -109,34 +193,25 @@ void wall_forces(const Model& model, State& st, Workspace& ws, Workspace::Thread
     std::int64_t kend = k + 1;
     while (kend < e && L.wall[kend] == code) ++kend;
     const int n = static_cast<int>(kend - k);
-    if (th.cps.size() < static_cast<std::size_t>(n)) {
-      th.cps.resize(static_cast<std::size_t>(n));
-      th.accepted.resize(static_cast<std::size_t>(n));
+    if (me.cps.size() < static_cast<std::size_t>(n)) {
+      me.cps.resize(static_cast<std::size_t>(n));
+      me.accepted.resize(static_cast<std::size_t>(n));
     }
     const Vec3 c_B = wst.X_WB.to_body(c);
-    // periodic translations of the domain, mesh frame: seams of a mesh spanning the period
-    Vec3 shifts[26];
-    int nshifts = 0;
-    if (model.domain.any_periodic()) {
-      for (std::uint32_t img = 0; img < 27; ++img) {
-        const int s[3] = {static_cast<int>(img % 3) - 1, static_cast<int>(img / 3 % 3) - 1, static_cast<int>(img / 9) - 1};
-        bool ok = img != kNoImage;
-        for (int d = 0; d < 3; ++d) ok = ok && (s[d] == 0 || model.domain.periodic[static_cast<std::size_t>(d)]);
-        if (ok) shifts[nshifts++] = rotate_inv(wst.X_WB.q, ws.image_shift[img]);
-      }
-    }
-    resolve_mesh_contacts(*w.mesh, c_B, R, &L.feature[k], n, th.cps.data(), th.accepted.data(), shifts, nshifts);
-    carry_patch_history(L, static_cast<std::size_t>(k), static_cast<std::size_t>(kend), th.accepted.data());
+    // periodic translations of the domain, mesh frame (this step's): seams of a mesh spanning the period
+    const Workspace::WallShifts& sh = ws.wall_shifts[wi];
+    resolve_mesh_contacts(*w.mesh, c_B, R, &L.feature[k], n, me.cps.data(), me.accepted.data(), sh.shift, sh.count);
+    carry_patch_history(L, static_cast<std::size_t>(k), static_cast<std::size_t>(kend), me.accepted.data());
     for (int q = 0; q < n; ++q) {
       const std::size_t entry = static_cast<std::size_t>(k + q);
-      if (!th.accepted[q]) {
+      if (!me.accepted[q]) {
         if (L.active[entry]) {
           clear_history(L, entry);
           L.active[entry] = 0;
         }
         continue;
       }
-      const ClosestPoint& cp = th.cps[q];
+      const ClosestPoint& cp = me.cps[q];
       WallTouch touch;
       touch.gap = std::sqrt(cp.dist2);
       Vec3 n_B = c_B - cp.point;
@@ -148,19 +223,47 @@ void wall_forces(const Model& model, State& st, Workspace& ws, Workspace::Thread
       }
       touch.n = rotate(wst.X_WB.q, n_B);
       touch.point = wst.X_WB.to_world(cp.point);
-      wall_contact<Law>(model, st, i, c, entry, w, wst, touch, fi, ti, load, th);
+      wall_contact<Law, kTally>(model, st, ws, th, bt, i, c, entry, wi, wst, touch);
       L.active[entry] = 1;
     }
     k = kend;
   }
-  P.f[i] += fi;
-  P.torque[i] += ti;
+}
+
+// This step's wall data the contacts read: each wall's moment point (world)
+// and, in a periodic domain, the periodic translations in each mesh's frame.
+inline void prepare_walls(const Model& model, const State& st, Workspace& ws) {
+  const std::size_t nw = model.walls.size();
+  ws.wall_moment_point.resize(nw);
+  ws.wall_shifts.resize(nw);
+  for (std::size_t w = 0; w < nw; ++w) {
+    const WallState& s = st.walls[w];
+    const Quat& q = s.X_WB.q;  // unturned body frame (every fixed wall): no rotation
+    ws.wall_moment_point[w] = q.w != 1.0 || q.x != 0.0 || q.y != 0.0 || q.z != 0.0
+                                  ? s.X_WB.to_world(model.walls[w].moment_point)
+                                  : s.X_WB.p + model.walls[w].moment_point;
+    Workspace::WallShifts& sh = ws.wall_shifts[w];
+    sh.count = 0;
+    if (model.walls[w].kind != Wall::Kind::mesh || !model.domain.any_periodic()) continue;
+    for (std::uint32_t img = 0; img < 27; ++img) {
+      const int sgn[3] = {static_cast<int>(img % 3) - 1, static_cast<int>(img / 3 % 3) - 1, static_cast<int>(img / 9) - 1};
+      bool ok = img != kNoImage;
+      for (int d = 0; d < 3; ++d) ok = ok && (sgn[d] == 0 || model.domain.periodic[static_cast<std::size_t>(d)]);
+      if (ok) sh.shift[sh.count++] = rotate_inv(q, ws.image_shift[img]);
+    }
+  }
 }
 
 // Touching pairs gathered in structure-of-arrays form, so that the contact
 // law runs as one branch-free loop over the batch, which the compiler turns
 // into vector instructions (several contacts per instruction); the results
 // are then added to the particles in the order the pairs were found.
+//
+// The candidates are sorted into touching and apart without a branch: each is
+// written to the next slot of both lists and only one count advances.  Whether
+// a candidate touches is unpredictable (about half do in a dense bed), and a
+// mispredicted branch per candidate would serialise the loads of the next
+// candidates' positions behind it.
 struct PairBatch {
   static constexpr int kSize = 64;
   int n = 0;
@@ -175,10 +278,11 @@ struct PairBatch {
   // force on i, torques on i and j, overlap / min radius
   double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
   double ratio[kSize];
-  double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J)
+  double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
+  std::int64_t apart[kSize];                     // list slots of candidates found apart (history cleared)
 };
 
-template <class Law, bool kSingleMaterial>
+template <class Law, bool kSingleMaterial, bool kTally>
 void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) {
   const int n = bt.n;
 #pragma GCC ivdep
@@ -215,22 +319,24 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     bt.tix[c] = ti.x, bt.tiy[c] = ti.y, bt.tiz[c] = ti.z;
     bt.tjx[c] = tj.x, bt.tjy[c] = tj.y, bt.tjz[c] = tj.z;
     bt.ratio[c] = kin.delta / std::min(ri, rj);
-    bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
+    // (without the tally its terms are never read, and the compiler drops them)
+    if constexpr (kTally) bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
   }
 }
 
-// One thread's share of a force evaluation (inside the caller's parallel
-// region): the pair and wall contacts of its particles [row_begin[tid], row_begin[tid+1]).
-template <class Law>
-void thread_contacts(const Model& model, State& st, Workspace& ws, int tid) {
+// One chunk of a force evaluation: the pair and wall contacts of its rows
+// [row_begin[chunk], row_begin[chunk+1]); `member` is the team member running it (scratch).
+template <class Law, bool kTally>
+void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int member) {
   Particles& P = st.particles;
   PairList& L = st.pairs;
   const double dt = model.dt_s;
   const bool single_material = model.materials.size() == 1;
   const PairCoeffs& pc0 = model.materials.pair(0, 0);
-  Workspace::Thread& th = ws.threads[static_cast<std::size_t>(tid)];
-  const std::int64_t a = ws.row_begin[tid], b = ws.row_begin[tid + 1];
-  // clear this thread's particles, side buffer and wall loads
+  Workspace::Chunk& th = ws.chunks[static_cast<std::size_t>(chunk)];
+  Workspace::Member& me = ws.members[static_cast<std::size_t>(member)];
+  const std::int64_t a = ws.row_begin[static_cast<std::size_t>(chunk)], b = ws.row_begin[static_cast<std::size_t>(chunk) + 1];
+  // clear this chunk's particles, side buffer and wall loads
   for (std::int64_t i = a; i < b; ++i) {
     P.f[i] = {};
     P.torque[i] = {};
@@ -260,15 +366,39 @@ void thread_contacts(const Model& model, State& st, Workspace& ws, int tid) {
   Vec3* const side_f = th.f.data();  // side buffers of particles [th.lo, th.hi)
   Vec3* const side_t = th.t.data();
   const std::size_t side_lo = static_cast<std::size_t>(th.lo);
+  constexpr bool kHistory = Law::kTangentialHistory || Law::kRollingHistory;
   std::int64_t pair_contacts = 0;
   double max_overlap_ratio = 0;
   double d_n = 0, d_t = 0, d_r = 0;  // dissipated in pair contacts, summed in a fixed order
   PairBatch batch;
-  int nb = 0;  // pairs in the batch (a local: the stores into the batch cannot alias it)
-  // the batch's contacts: evaluated, then added to both particles, history stored back
+  WallBatch walls;
+  int nb = 0;  // touching pairs in the batch (a local: the stores into the batch cannot alias it)
+  int na = 0;  // apart candidates in batch.apart
+  // the batch's contacts: gathered, evaluated, then added to both particles, history stored back
   auto flush = [&] {
-    if (single_material) evaluate_pairs<Law, true>(batch, pc0, dt);
-    else evaluate_pairs<Law, false>(batch, pc0, dt);
+    // first the wall contacts of the rows before (their sums were due at each row's end)
+    flush_walls<Law, kTally>(walls, dt, st, ws, th, true);
+    for (int c = 0; c < batch.n; ++c) {
+      // the pair's geometry again (the same arithmetic as the distance test), its velocities, masses, history
+      const std::size_t i = batch.i[c];
+      const std::uint32_t code = partner[batch.k[c]];
+      const std::uint32_t j = code & kIndexMask;
+      const Vec3 d = x[i] - x[j] - image_shift[code >> kImageShift];
+      batch.j[c] = j;
+      batch.dx[c] = d.x, batch.dy[c] = d.y, batch.dz[c] = d.z;
+      batch.r2[c] = norm2(d);
+      batch.ri[c] = radius[i], batch.rj[c] = radius[j];
+      batch.mi[c] = mass[i], batch.mj[c] = mass[j];
+      const Vec3 dv = v[i] - v[j], wi = w[i], wj = w[j];
+      batch.vx[c] = dv.x, batch.vy[c] = dv.y, batch.vz[c] = dv.z;
+      batch.wix[c] = wi.x, batch.wiy[c] = wi.y, batch.wiz[c] = wi.z;
+      batch.wjx[c] = wj.x, batch.wjy[c] = wj.y, batch.wjz[c] = wj.z;
+      if constexpr (Law::kTangentialHistory) batch.xi[c] = hist_xi[batch.k[c]];
+      if constexpr (Law::kRollingHistory) batch.m_roll[c] = hist_roll[batch.k[c]];
+      if (!single_material) batch.pc[c] = &model.materials.pair(material[i], material[j]);
+    }
+    if (single_material) evaluate_pairs<Law, true, kTally>(batch, pc0, dt);
+    else evaluate_pairs<Law, false, kTally>(batch, pc0, dt);
     for (int c = 0; c < batch.n; ++c) {
       const std::size_t i = batch.i[c], j = batch.j[c];
       const Vec3 fc{batch.fx[c], batch.fy[c], batch.fz[c]};
@@ -286,86 +416,84 @@ void thread_contacts(const Model& model, State& st, Workspace& ws, int tid) {
       if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
       max_overlap_ratio = std::max(max_overlap_ratio, batch.ratio[c]);
     }
-    // the batch's dissipation in four lanes (one vector add per four contacts), lanes then summed in order
-    double ln[4] = {}, lt[4] = {}, lr[4] = {};
-    int c = 0;
-    for (; c + 4 <= batch.n; c += 4)
-      for (int l = 0; l < 4; ++l) {
-        ln[l] += batch.d_n[c + l];
-        lt[l] += batch.d_t[c + l];
-        lr[l] += batch.d_r[c + l];
+    if constexpr (kTally) {
+      // the batch's dissipation in four lanes (one vector add per four contacts), lanes then summed in order
+      double ln[4] = {}, lt[4] = {}, lr[4] = {};
+      int c = 0;
+      for (; c + 4 <= batch.n; c += 4)
+        for (int l = 0; l < 4; ++l) {
+          ln[l] += batch.d_n[c + l];
+          lt[l] += batch.d_t[c + l];
+          lr[l] += batch.d_r[c + l];
+        }
+      for (int l = 0; c < batch.n; ++c, ++l) {
+        ln[l] += batch.d_n[c];
+        lt[l] += batch.d_t[c];
+        lr[l] += batch.d_r[c];
       }
-    for (int l = 0; c < batch.n; ++c, ++l) {
-      ln[l] += batch.d_n[c];
-      lt[l] += batch.d_t[c];
-      lr[l] += batch.d_r[c];
+      d_n += (ln[0] + ln[1]) + (ln[2] + ln[3]);
+      d_t += (lt[0] + lt[1]) + (lt[2] + lt[3]);
+      d_r += (lr[0] + lr[1]) + (lr[2] + lr[3]);
     }
-    d_n += (ln[0] + ln[1]) + (ln[2] + ln[3]);
-    d_t += (lt[0] + lt[1]) + (lt[2] + lt[3]);
-    d_r += (lr[0] + lr[1]) + (lr[2] + lr[3]);
     pair_contacts += batch.n;
     batch.n = 0;
   };
+  // candidates found apart lose their history
+  auto clear_apart = [&] {
+    for (int c = 0; c < na; ++c) {
+      if constexpr (Law::kTangentialHistory) hist_xi[batch.apart[c]] = {};
+      if constexpr (Law::kRollingHistory) hist_roll[batch.apart[c]] = {};
+    }
+    na = 0;
+  };
   for (std::int64_t i = a; i < b; ++i) {
-    const Vec3 xi = x[i], vi = v[i], wi = w[i];
-    const double ri = radius[i], mi = mass[i];
-    const int mati = material[i];
+    const Vec3 xi = x[i];
+    const double ri = radius[i];
     const std::int64_t kend = offset[i + 1];
     for (std::int64_t k = offset[i]; k < kend; ++k) {
       const std::uint32_t code = partner[k];
-      const std::size_t j = code & kIndexMask;
+      const std::uint32_t j = code & kIndexMask;
       // d = x_i - x_j (image), n = d / |d| points from j to i
       const Vec3 d = xi - x[j] - image_shift[code >> kImageShift];
-      const double rj = radius[j];
-      const double rsum = ri + rj;
+      const double rsum = ri + radius[j];
       const double r2 = norm2(d);
-      if (r2 >= rsum * rsum) {  // apart: the pair loses its history
-        if constexpr (Law::kTangentialHistory) hist_xi[k] = {};
-        if constexpr (Law::kRollingHistory) hist_roll[k] = {};
-        continue;
+      const bool apart = r2 >= rsum * rsum;
+      // into both lists (the slot only); one count advances
+      batch.i[nb] = static_cast<std::uint32_t>(i);
+      batch.k[nb] = k;
+      nb += apart ? 0 : 1;
+      if constexpr (kHistory) {
+        batch.apart[na] = k;
+        na += apart ? 1 : 0;
+        if (na == PairBatch::kSize) clear_apart();
       }
-      // touching: into the batch
-      const int c = nb++;
-      batch.i[c] = static_cast<std::uint32_t>(i);
-      batch.j[c] = static_cast<std::uint32_t>(j);
-      batch.k[c] = k;
-      batch.dx[c] = d.x, batch.dy[c] = d.y, batch.dz[c] = d.z;
-      batch.r2[c] = r2;
-      batch.ri[c] = ri, batch.rj[c] = rj;
-      batch.mi[c] = mi, batch.mj[c] = mass[j];
-      const Vec3 dv = vi - v[j], wj = w[j];
-      batch.vx[c] = dv.x, batch.vy[c] = dv.y, batch.vz[c] = dv.z;
-      batch.wix[c] = wi.x, batch.wiy[c] = wi.y, batch.wiz[c] = wi.z;
-      batch.wjx[c] = wj.x, batch.wjy[c] = wj.y, batch.wjz[c] = wj.z;
-      if constexpr (Law::kTangentialHistory) batch.xi[c] = hist_xi[k];
-      if constexpr (Law::kRollingHistory) batch.m_roll[c] = hist_roll[k];
-      if (!single_material) batch.pc[c] = &model.materials.pair(mati, material[j]);
       if (nb == PairBatch::kSize) {
         batch.n = nb;
         flush();
         nb = 0;
       }
     }
-    wall_forces<Law>(model, st, ws, th, static_cast<std::size_t>(i));
+    wall_forces<Law, kTally>(model, st, ws, th, me, walls, static_cast<std::size_t>(i));
   }
+  if constexpr (kHistory) clear_apart();
   batch.n = nb;
   flush();
   th.pair_contacts += pair_contacts;
   th.max_overlap_ratio = std::max(th.max_overlap_ratio, max_overlap_ratio);
-  th.dissipated_J[0] = d_n, th.dissipated_J[1] = d_t, th.dissipated_J[2] = d_r;
+  if constexpr (kTally) th.dissipated_J[0] = d_n, th.dissipated_J[1] = d_t, th.dissipated_J[2] = d_r;
 }
 
-// One thread's share after every thread's contacts: the other threads' side
-// buffers added to its particles, in thread order, then the closing half kick.
-inline void thread_finish(const Model& model, State& st, Workspace& ws, int tid) {
+// One chunk after every chunk's contacts: the other chunks' side buffers added
+// to its particles, in chunk order, then the closing half kick.
+inline void chunk_finish(const Model& model, State& st, Workspace& ws, int chunk, int /*member*/) {
   Particles& P = st.particles;
-  const int nthreads = static_cast<int>(ws.threads.size());
-  const std::int64_t a = ws.row_begin[tid], b = ws.row_begin[tid + 1];
+  const std::size_t nchunks = ws.chunks.size();
+  const std::int64_t a = ws.row_begin[static_cast<std::size_t>(chunk)], b = ws.row_begin[static_cast<std::size_t>(chunk) + 1];
   Vec3* const f = P.f.data();
   Vec3* const tq = P.torque.data();
-  if (nthreads > 1) {
-    for (int u = 0; u < nthreads; ++u) {
-      const Workspace::Thread& tu = ws.threads[static_cast<std::size_t>(u)];
+  if (nchunks > 1) {
+    for (std::size_t u = 0; u < nchunks; ++u) {
+      const Workspace::Chunk& tu = ws.chunks[u];
       const std::int64_t lo = std::max(a, tu.lo), hi = std::min(b, tu.hi);
       for (std::int64_t i = lo; i < hi; ++i) {
         f[i] += tu.f[static_cast<std::size_t>(i - tu.lo)];
@@ -373,7 +501,7 @@ inline void thread_finish(const Model& model, State& st, Workspace& ws, int tid)
       }
     }
   }
-  // the closing half kick of the step (Simulation::kick), fused: v += h (F/m + g), w += h T/I
+  // the closing half kick of the step, fused: v += h (F/m + g), w += h T/I
   if (ws.kick_half_dt > 0) {
     const double hk = ws.kick_half_dt;
     const Vec3 g = model.gravity_m_s2;
@@ -388,26 +516,26 @@ inline void thread_finish(const Model& model, State& st, Workspace& ws, int tid)
   }
 }
 
-// The force evaluation: every thread's contacts, then the sums and the kick,
-// both on instruction-set path P (dem/isa.hpp); then the totals in thread order.
-template <class Law, isa::Path P>
+// The force evaluation: every chunk's contacts, then the sums and the kick,
+// both on instruction-set path P (dem/isa.hpp), run by the team; then the
+// totals in chunk order.
+template <class Law, isa::Path P, bool kTally>
 void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& rep) {
-  const int nthreads = static_cast<int>(ws.threads.size());
+  const int nchunks = static_cast<int>(ws.chunks.size());
   const double dt = model.dt_s;
-#pragma omp parallel num_threads(nthreads)
-  {
-    const int tid = omp_get_thread_num();
-    isa::Clones<&thread_contacts<Law>>::template run<P>(model, st, ws, tid);
-#pragma omp barrier
-    isa::Clones<&thread_finish>::template run<P>(model, st, ws, tid);
-  }
+  prepare_walls(model, st, ws);
+  auto job = [&](int phase, int chunk, int member) {
+    if (phase == 0) isa::Clones<&chunk_contacts<Law, kTally>>::template run<P>(model, st, ws, chunk, member);
+    else isa::Clones<&chunk_finish>::template run<P>(model, st, ws, chunk, member);
+  };
+  ws.team->run(job, {nchunks, nchunks});
 
-  // totals, in thread order
+  // totals, in chunk order
   rep.pair_contacts = rep.wall_contacts = 0;
   rep.max_overlap_ratio = 0;
   rep.wall_loads.assign(model.walls.size(), WallLoad{});
   EnergyLedger& E = st.energy;
-  for (const auto& th : ws.threads) {
+  for (const auto& th : ws.chunks) {
     rep.pair_contacts += th.pair_contacts;
     rep.wall_contacts += th.wall_contacts;
     rep.max_overlap_ratio = std::max(rep.max_overlap_ratio, th.max_overlap_ratio);
@@ -415,12 +543,14 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
       rep.wall_loads[w].force_N += th.wall_loads[w].force_N;
       rep.wall_loads[w].torque_Nm += th.wall_loads[w].torque_Nm;
     }
-    E.pair_normal_J += th.dissipated_J[0];
-    E.pair_tangential_J += th.dissipated_J[1];
-    E.pair_rolling_J += th.dissipated_J[2];
-    E.wall_normal_J += th.dissipated_J[3];
-    E.wall_tangential_J += th.dissipated_J[4];
-    E.wall_rolling_J += th.dissipated_J[5];
+    if constexpr (kTally) {
+      E.pair_normal_J += th.dissipated_J[0];
+      E.pair_tangential_J += th.dissipated_J[1];
+      E.pair_rolling_J += th.dissipated_J[2];
+      E.wall_normal_J += th.dissipated_J[3];
+      E.wall_tangential_J += th.dissipated_J[4];
+      E.wall_rolling_J += th.dissipated_J[5];
+    }
   }
   // work of the walls' motion on the particles this step: dt (F.v_wall(M) + T_M.w), F, T_M the particles' load on it
   E.wall_work_J.resize(model.walls.size(), 0.0);

@@ -8,8 +8,6 @@
 //      wall closer than R_i + skin
 //   4. contact history moves from the old lists to the new by each particle's
 //      slot at the previous build (pair orientation flips flip the sign)
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -124,27 +122,25 @@ void Simulation::rebuild_lists() {
     ws_.image_shift[code] = {(static_cast<int>(code % 3) - 1) * L.x, (static_cast<int>(code / 3 % 3) - 1) * L.y,
                              (static_cast<int>(code / 9) - 1) * L.z};
 
-  // 3. rows, built in parallel over contiguous particle ranges
+  // 3. rows, built by the team over contiguous particle ranges (the rows do not depend on the split)
   std::swap(ws_.old_pairs, state_.pairs);
   std::swap(ws_.old_walls, state_.wall_contacts);
   PairList& NL = state_.pairs;
   WallList& WL = state_.wall_contacts;
   NL.offset.assign(n + 1, 0);
   WL.offset.assign(n + 1, 0);
-  const int nt = threads_;
+  const int nt = chunk_count();
   std::vector<std::vector<std::uint32_t>> tj(static_cast<std::size_t>(nt)), tw(static_cast<std::size_t>(nt));
   std::vector<std::vector<std::int32_t>> tf(static_cast<std::size_t>(nt));
   const std::size_t nwalls = model_.walls.size();
 
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
+  auto rows = [&](int, int t, int member) {
     const std::size_t a = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
     const std::size_t b = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
     auto& my_j = tj[static_cast<std::size_t>(t)];
     auto& my_w = tw[static_cast<std::size_t>(t)];
     auto& my_f = tf[static_cast<std::size_t>(t)];
-    std::vector<int> tris;
+    std::vector<int>& tris = ws_.members[static_cast<std::size_t>(member)].tris;
     for (std::size_t i = a; i < b; ++i) {
       const int c = cell_of[i];
       int ci[3];
@@ -234,7 +230,8 @@ void Simulation::rebuild_lists() {
       }
       WL.offset[i + 1] = static_cast<std::int64_t>(my_w.size() - wrow_start);
     }
-  }
+  };
+  team_->run(rows, {nt});
   for (std::size_t i = 0; i < n; ++i) {
     NL.offset[i + 1] += NL.offset[i];
     WL.offset[i + 1] += WL.offset[i];
@@ -258,36 +255,40 @@ void Simulation::rebuild_lists() {
   const PairList& OL = ws_.old_pairs;
   const WallList& OW = ws_.old_walls;
   const bool have_old = !OL.offset.empty();
-#pragma omp parallel for num_threads(nt) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t oi = P.build_slot[i];
-    if (!have_old || oi < 0) continue;
-    if (tangential_history_ || rolling_history_) {
-      for (std::int64_t k = NL.offset[i]; k < NL.offset[i + 1]; ++k) {
-        const std::int32_t oj = P.build_slot[NL.j[k] & kIndexMask];
-        if (oj < 0) continue;
-        double sign = 1;
-        std::int64_t ok = find_in_row(OL, oi, oj);
-        if (ok < 0) {
-          ok = find_in_row(OL, oj, oi);
-          sign = -1;
+  auto carry = [&](int, int t, int) {
+    const std::size_t a = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+    const std::size_t b = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+    for (std::size_t i = a; i < b; ++i) {
+      const std::int32_t oi = P.build_slot[i];
+      if (!have_old || oi < 0) continue;
+      if (tangential_history_ || rolling_history_) {
+        for (std::int64_t k = NL.offset[i]; k < NL.offset[i + 1]; ++k) {
+          const std::int32_t oj = P.build_slot[NL.j[k] & kIndexMask];
+          if (oj < 0) continue;
+          double sign = 1;
+          std::int64_t ok = find_in_row(OL, oi, oj);
+          if (ok < 0) {
+            ok = find_in_row(OL, oj, oi);
+            sign = -1;
+          }
+          if (ok < 0) continue;
+          if (tangential_history_) NL.xi[k] = sign * OL.xi[ok];
+          if (rolling_history_) NL.m_roll[k] = sign * OL.m_roll[ok];
         }
-        if (ok < 0) continue;
-        if (tangential_history_) NL.xi[k] = sign * OL.xi[ok];
-        if (rolling_history_) NL.m_roll[k] = sign * OL.m_roll[ok];
+      }
+      // wall entries: same wall, image and triangle
+      std::int64_t q = OW.offset[oi];
+      for (std::int64_t k = WL.offset[i]; k < WL.offset[i + 1]; ++k) {
+        while (q < OW.offset[oi + 1] && (OW.wall[q] < WL.wall[k] || (OW.wall[q] == WL.wall[k] && OW.feature[q] < WL.feature[k]))) ++q;
+        if (q < OW.offset[oi + 1] && OW.wall[q] == WL.wall[k] && OW.feature[q] == WL.feature[k]) {
+          WL.active[k] = OW.active[q];
+          if (tangential_history_) WL.xi[k] = OW.xi[q];
+          if (rolling_history_) WL.m_roll[k] = OW.m_roll[q];
+        }
       }
     }
-    // wall entries: same wall, image and triangle
-    std::int64_t q = OW.offset[oi];
-    for (std::int64_t k = WL.offset[i]; k < WL.offset[i + 1]; ++k) {
-      while (q < OW.offset[oi + 1] && (OW.wall[q] < WL.wall[k] || (OW.wall[q] == WL.wall[k] && OW.feature[q] < WL.feature[k]))) ++q;
-      if (q < OW.offset[oi + 1] && OW.wall[q] == WL.wall[k] && OW.feature[q] == WL.feature[k]) {
-        WL.active[k] = OW.active[q];
-        if (tangential_history_) WL.xi[k] = OW.xi[q];
-        if (rolling_history_) WL.m_roll[k] = OW.m_roll[q];
-      }
-    }
-  }
+  };
+  team_->run(carry, {nt});
 
   // the new reference configuration
   for (std::size_t i = 0; i < n; ++i) {

@@ -37,6 +37,9 @@ struct Model {
   std::vector<Inlet> inlets;
   std::vector<Outlet> outlets;
   double max_radius_m = 0;  // largest particle radius the run will hold (sets the cell size)
+  // tally the contact dissipation into State::energy (the energy balance); off, the
+  // force kernel is compiled without it (about a tenth faster) and the tallies stay 0
+  bool energy_tally = false;
 };
 
 // Image code of a periodic shift: (sx+1) + 3 (sy+1) + 9 (sz+1), s in {-1, 0, 1};
@@ -125,20 +128,40 @@ struct StepReport {
   bool rebuilt = false;
 };
 
-// Scratch: per-thread buffers and the cell grid.  Never checkpointed.
+// Scratch: per-chunk outputs, per-member buffers and the cell grid.  Never checkpointed.
+class Team;
 struct Workspace {
-  struct Thread {
-    std::vector<Vec3> f, t;           // force/torque contributions to particles owned by other threads
+  // One chunk of rows of the force evaluation (dem/forces.hpp): what it adds
+  // beyond its own particles, and its totals.  The chunks depend on the thread
+  // count only; any team member runs any chunk.
+  struct Chunk {
+    std::vector<Vec3> f, t;           // force/torque contributions to particles beyond the chunk's rows
     std::int64_t lo = 0, hi = 0;      // particles [lo, hi) are covered by f, t
     std::vector<WallLoad> wall_loads;
     std::int64_t pair_contacts = 0, wall_contacts = 0;
     double max_overlap_ratio = 0;
     double dissipated_J[6] = {};      // this step: pair normal, tangential, rolling; wall normal, tangential, rolling
+  };
+  // Scratch of one team member (the chunk it runs uses it).
+  struct Member {
     std::vector<ClosestPoint> cps;        // mesh candidates of one particle
     std::vector<std::uint8_t> accepted;
+    std::vector<int> tris;                // list build: triangles near a particle
   };
-  std::vector<Thread> threads;
-  std::vector<std::int64_t> row_begin;  // first particle of each thread's range (threads+1)
+  std::vector<Chunk> chunks;
+  std::vector<std::int64_t> row_begin;  // first row of each chunk (chunks+1)
+  std::vector<Member> members;          // one per team member
+  Team* team = nullptr;                 // runs the chunks (dem/team.hpp)
+  // this step's wall data (dem/forces.hpp prepare_walls): moment points (world), periodic translations (mesh frame)
+  struct WallShifts {
+    Vec3 shift[26];
+    int count = 0;
+  };
+  std::vector<Vec3> wall_moment_point;
+  std::vector<WallShifts> wall_shifts;
+  // the drift's chunks: largest squared displacement and particles leaving, per chunk
+  std::vector<double> drift_d2;
+  std::vector<int> drift_leaving;
   // cell grid of the last build
   std::vector<std::int32_t> cell_start;
   std::vector<std::int32_t> order;

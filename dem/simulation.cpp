@@ -1,7 +1,5 @@
 #include "dem/simulation.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -14,7 +12,7 @@ namespace augur::dem {
 Simulation::Simulation(Model model, std::uint64_t seed) : model_(std::move(model)), isa_(isa::active()) {
   validate();
   const ContactKernels k = find_contact_kernels(model_.contact, isa_);
-  forces_ = k.forces;
+  forces_ = model_.energy_tally ? k.forces_tally : k.forces;
   elastic_energy_ = k.elastic_energy;
   tangential_history_ = k.tangential_history;
   rolling_history_ = k.rolling_history;
@@ -50,34 +48,45 @@ void Simulation::validate() const {
 
 void Simulation::set_threads(int n) {
   threads_ = std::max(1, n);
-  ws_.threads.resize(static_cast<std::size_t>(threads_));
+  if (!team_ || team_->size() != threads_) team_ = std::make_unique<Team>(threads_);
+  ws_.team = team_.get();
+  ws_.members.resize(static_cast<std::size_t>(threads_));
+  ws_.chunks.resize(static_cast<std::size_t>(chunk_count()));
   if (state_.lists_valid) partition_threads();
 }
 
-// Split the rows into contiguous ranges of about equal work (one unit per
+// Chunks of the parallel phases: one for one thread (no side buffers), else
+// kChunksPerThread per thread, so that a member that runs slower (its core
+// shared with another process) takes fewer of them.
+int Simulation::chunk_count() const { return threads_ == 1 ? 1 : kChunksPerThread * threads_; }
+
+// Split the rows into contiguous chunks of about equal work (one unit per
 // particle, per candidate pair and per wall candidate), then size each
-// thread's side buffer for the partners beyond its range.
+// chunk's side buffer for the partners beyond its range.
 void Simulation::partition_threads() {
   const std::size_t n = state_.particles.size();
   const PairList& L = state_.pairs;
   const WallList& W = state_.wall_contacts;
-  ws_.row_begin.assign(static_cast<std::size_t>(threads_) + 1, static_cast<std::int64_t>(n));
+  const int nc = chunk_count();
+  ws_.chunks.resize(static_cast<std::size_t>(nc));
+  ws_.row_begin.assign(static_cast<std::size_t>(nc) + 1, static_cast<std::int64_t>(n));
   ws_.row_begin[0] = 0;
   const double total = static_cast<double>(n + L.j.size() + W.wall.size());
   int t = 1;
-  for (std::size_t i = 0; i < n && t < threads_; ++i) {
+  for (std::size_t i = 0; i < n && t < nc; ++i) {
     const double done = static_cast<double>(i + L.offset[i] + W.offset[i]);
-    while (t < threads_ && done >= total * t / threads_) ws_.row_begin[static_cast<std::size_t>(t++)] = static_cast<std::int64_t>(i);
+    while (t < nc && done >= total * t / nc) ws_.row_begin[static_cast<std::size_t>(t++)] = static_cast<std::int64_t>(i);
   }
-  for (std::size_t k = 0; k < ws_.threads.size(); ++k) {
-    auto& th = ws_.threads[k];
+  for (std::size_t k = 0; k < ws_.chunks.size(); ++k) {
+    auto& th = ws_.chunks[k];
     const std::int64_t a = ws_.row_begin[k], b = ws_.row_begin[k + 1];
     std::int64_t hi = b;
-    for (std::int64_t i = a; i < b; ++i)
-      for (std::int64_t q = L.offset[i]; q < L.offset[i + 1]; ++q)
-        hi = std::max<std::int64_t>(hi, static_cast<std::int64_t>(L.j[q] & kIndexMask) + 1);
+    if (nc > 1)
+      for (std::int64_t i = a; i < b; ++i)
+        for (std::int64_t q = L.offset[i]; q < L.offset[i + 1]; ++q)
+          hi = std::max<std::int64_t>(hi, static_cast<std::int64_t>(L.j[q] & kIndexMask) + 1);
     th.lo = b;
-    th.hi = threads_ > 1 ? hi : b;
+    th.hi = hi;
     th.f.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
     th.t.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
     th.wall_loads.assign(model_.walls.size(), WallLoad{});
@@ -125,24 +134,42 @@ double Simulation::mechanical_energy(std::size_t i) const {
 namespace {
 
 // The opening half kick and drift of particles [lo, hi); returns the largest
-// squared displacement since the last list build and counts (in `leaving`)
-// the particles now outside the domain or inside an outlet.
+// squared displacement since the last list build; `leaving` > 0 if a particle
+// is now outside the domain, non-finite or inside an outlet.  One loop without
+// branches (the compiler vectorises it), then the outlets' scan if there are any.
 double kick_drift(const Model& model, Particles& P, std::int64_t lo, std::int64_t hi, int& leaving) {
   const double dt = model.dt_s, h = 0.5 * dt;
   const Vec3 g = model.gravity_m_s2;
   const Domain& D = model.domain;
+  // the domain's bounds, open along periodic axes
+  Vec3 blo, bhi;
+  for (int d = 0; d < 3; ++d) {
+    blo[d] = D.periodic[static_cast<std::size_t>(d)] ? -INFINITY : D.lo[d];
+    bhi[d] = D.periodic[static_cast<std::size_t>(d)] ? INFINITY : D.hi[d];
+  }
+  Vec3* const __restrict x = P.x.data();
+  Vec3* const __restrict v = P.v.data();
+  Vec3* const __restrict w = P.omega.data();
+  const Vec3* const __restrict f = P.f.data();
+  const Vec3* const __restrict t = P.torque.data();
+  const Vec3* const __restrict xb = P.x_build.data();
+  const double* const __restrict inv_mass = P.inv_mass.data();
+  const double* const __restrict inv_inertia = P.inv_inertia.data();
   double d2max = 0;
   int found = 0;
   for (std::int64_t i = lo; i < hi; ++i) {
-    P.v[i] += h * (P.inv_mass[i] * P.f[i] + g);
-    P.omega[i] += (h * P.inv_inertia[i]) * P.torque[i];
-    P.x[i] += dt * P.v[i];
-    const Vec3 x = P.x[i];
-    d2max = std::max(d2max, norm2(x - P.x_build[i]));
-    bool out = !std::isfinite(x.x + x.y + x.z) || !D.contains(x);
-    for (const auto& o : model.outlets) out = out || o.region.contains(x);
-    found += out ? 1 : 0;
+    v[i] += h * (inv_mass[i] * f[i] + g);
+    w[i] += (h * inv_inertia[i]) * t[i];
+    x[i] += dt * v[i];
+    const Vec3 p = x[i];
+    const double d2 = norm2(p - xb[i]);
+    d2max = d2max < d2 ? d2 : d2max;
+    const bool in = std::isfinite(p.x + p.y + p.z) & (p.x >= blo.x) & (p.x <= bhi.x) & (p.y >= blo.y) & (p.y <= bhi.y) &
+                    (p.z >= blo.z) & (p.z <= bhi.z);
+    found += in ? 0 : 1;
   }
+  for (const auto& o : model.outlets)
+    for (std::int64_t i = lo; i < hi; ++i) found += o.region.contains(x[i]) ? 1 : 0;
   leaving = found;
   return d2max;
 }
@@ -153,22 +180,26 @@ using KickDrift = isa::Clones<&kick_drift>;
 
 double Simulation::drift(int& leaving) {
   const std::int64_t n = static_cast<std::int64_t>(state_.particles.size());
-  double d2max = 0;
-  int found = 0;
-#pragma omp parallel num_threads(threads_) reduction(max : d2max) reduction(+ : found)
-  {
-    // the static schedule's contiguous ranges
-    const std::int64_t t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    int mine = 0;
-    double d2 = 0;
+  const int nc = chunk_count();
+  ws_.drift_d2.assign(static_cast<std::size_t>(nc), 0.0);
+  ws_.drift_leaving.assign(static_cast<std::size_t>(nc), 0);
+  // equal contiguous ranges; the maximum and the count do not depend on the split
+  auto job = [&](int, int c, int) {
+    const std::int64_t lo = n * c / nc, hi = n * (c + 1) / nc;
+    int& mine = ws_.drift_leaving[static_cast<std::size_t>(c)];
+    double& d2 = ws_.drift_d2[static_cast<std::size_t>(c)];
     switch (isa_) {
       case isa::Path::avx512: d2 = KickDrift::avx512(model_, state_.particles, lo, hi, mine); break;
       case isa::Path::avx2: d2 = KickDrift::avx2(model_, state_.particles, lo, hi, mine); break;
       case isa::Path::baseline: d2 = KickDrift::baseline(model_, state_.particles, lo, hi, mine); break;
     }
-    d2max = std::max(d2max, d2);
-    found += mine;
+  };
+  team_->run(job, {nc});
+  double d2max = 0;
+  int found = 0;
+  for (int c = 0; c < nc; ++c) {
+    d2max = std::max(d2max, ws_.drift_d2[static_cast<std::size_t>(c)]);
+    found += ws_.drift_leaving[static_cast<std::size_t>(c)];
   }
   leaving = found;
   return std::sqrt(d2max);
@@ -187,7 +218,7 @@ double Simulation::wall_displacement_bound() const {
   return d;
 }
 
-// `leaving`: how many particles drift() found outside the domain or in an outlet
+// `leaving`: > 0 if drift() found a particle outside the domain or in an outlet
 void Simulation::remove_sinks(int leaving) {
   Particles& P = state_.particles;
   const std::size_t n = P.size();

@@ -12,11 +12,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "dem/isa.hpp"
 #include "dem/model.hpp"
+#include "dem/team.hpp"
 
 namespace augur::dem {
 
@@ -47,7 +49,8 @@ class Simulation {
   State& mutable_state() { return state_; }
   const StepReport& report() const { return report_; }
 
-  // threads for the force loops (OpenMP); results are bitwise identical for a given count
+  // threads of the step's parallel phases (dem/team.hpp); results are bitwise
+  // identical for a given count, however the threads are scheduled
   void set_threads(int n);
   int threads() const { return threads_; }
   // the instruction-set path of the hot kernels, isa::active() when built (dem/isa.hpp)
@@ -76,8 +79,8 @@ class Simulation {
  private:
   void validate() const;
   double mechanical_energy(std::size_t i) const;
-  // returns max displacement since the last list build; `leaving` counts the
-  // particles now outside the domain or inside an outlet (the sinks' scan, fused)
+  // returns max displacement since the last list build; `leaving` > 0 if a
+  // particle is now outside the domain or inside an outlet (the sinks' scan, fused)
   double drift(int& leaving);
   void move_walls();
   void remove_sinks(int leaving);
@@ -85,6 +88,8 @@ class Simulation {
   void rebuild_lists();
   double wall_displacement_bound() const;
   void partition_threads();
+  int chunk_count() const;
+  static constexpr int kChunksPerThread = 4;
   bool place(int material, double radius, const Vec3& x, const Vec3& v);
 
   Model model_;
@@ -96,6 +101,7 @@ class Simulation {
   EnergyKernel elastic_energy_ = nullptr;
   bool tangential_history_ = false, rolling_history_ = false;
   int threads_ = 1;
+  std::unique_ptr<Team> team_;
   std::vector<Wall::Reach> wall_reach_;
 };
 

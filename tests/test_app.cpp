@@ -475,6 +475,9 @@ TEST(Cli, ExitCodesAndHelp) {
   EXPECT_EQ(rc("check --help"), 0);
   EXPECT_EQ(rc("bench --help"), 0);
   EXPECT_EQ(rc("bench settle --help"), 0);
+  EXPECT_EQ(rc("bench threads --help"), 0);
+  EXPECT_EQ(rc("bench perlite --help"), 0);
+  EXPECT_EQ(rc("bench threads --frobnicate"), 2);
   EXPECT_EQ(rc("run " + (d / "bad.yaml").string()), 2);
   EXPECT_NE(slurp(d / "out.txt").find("bad.yaml:11: materials[0].poisson_ratio: '0.7'; expected a Poisson ratio in (-1, 0.5)"),
             std::string::npos)
@@ -499,7 +502,9 @@ TEST(Cli, SigtermKeepsWhatWasComputed) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    execl(augur.c_str(), augur.c_str(), "run", (d / "case.yaml").c_str(), "--out", out.c_str(), "--quiet", nullptr);
+    // one thread in both runs (the default is the cores free at the start, which may differ between them)
+    execl(augur.c_str(), augur.c_str(), "run", (d / "case.yaml").c_str(), "--out", out.c_str(), "--threads", "1", "--quiet",
+          nullptr);
     _exit(99);
   }
   // signal once the run is well under way (some rows written), long before its end
@@ -524,7 +529,7 @@ TEST(Cli, SigtermKeepsWhatWasComputed) {
     return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   };
   ASSERT_EQ(sh("run --resume " + out), 0);
-  ASSERT_EQ(sh("run " + (d / "case.yaml").string() + " --out " + whole), 0);
+  ASSERT_EQ(sh("run " + (d / "case.yaml").string() + " --out " + whole + " --threads 1"), 0);
   EXPECT_EQ(hash_of(slurp(fs::path(out) / "summary.json")), hash_of(slurp(fs::path(whole) / "summary.json")));
   EXPECT_EQ(slurp(fs::path(out) / "series.csv"), slurp(fs::path(whole) / "series.csv"));
 }

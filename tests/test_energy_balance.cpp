@@ -34,6 +34,7 @@ Simulation sphere_on_plane(const Interaction& in, const std::string& rolling, do
   m.domain.lo = {-5, -1, -1};
   m.domain.hi = {20, 1, 1};
   m.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}, 1));
+  m.energy_tally = true;
   const double mass = sphere_mass(2500, R), E_star = m.materials.pair(0, 1).E_star;
   const double delta0 = std::pow(mass * 9.81 / (4.0 / 3.0 * E_star * std::sqrt(R)), 2.0 / 3.0);
   Simulation s(m, 1);
@@ -69,6 +70,7 @@ TEST(Dissipation, HeadOnImpactEqualsKineticEnergyLost) {
     m.max_radius_m = R;
     m.domain.lo = {-1, -1, -1};
     m.domain.hi = {1, 1, 1};
+    m.energy_tally = true;
     Simulation s(m, 1);
     s.add_particle(0, R, {-R - 2 * v0 * m.dt_s, 0, 0}, {v0, 0, 0});
     s.add_particle(0, R, {R + 2 * v0 * m.dt_s, 0, 0}, {-v0, 0, 0});
@@ -171,6 +173,7 @@ TEST(Dissipation, SettlingBedBalances) {
     }
     m.dt_s = 1e-5;
     m.max_radius_m = 0.0015;
+    m.energy_tally = true;
     Simulation s(m, 3);
     Fill f;
     f.region = Region::box({0.002, 0.002, 0.01}, {0.028, 0.028, 0.055});
@@ -219,6 +222,7 @@ TEST(EnergyBalance, InductionMotorDrivenDrumClosesWithinOnePercent) {
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/drum.yaml";
   const std::vector<std::string> sets = {
       "time.end_s=0.4", "fill[0].count=400", "output.snapshot_interval_s=0", "output.series_interval_s=0.002",
+      "output.energy_balance=true",
       "machine.drive={type: induction, start_s: 0.0, circuit: {poles: 4, frequency_Hz: 50, voltage_V: 10, Rs_ohm: 20, "
       "Rr_ohm: 20, Lls_H: 0.05, Llr_H: 0.05, Lm_H: 1, rotor_inertia_kg_m2: 2.0e-6}, starter: {type: direct, start_s: 0.0}}"};
   const augur::app::Scenario sc = augur::app::load_scenario(file, sets);

@@ -1,6 +1,7 @@
 // Every composition of the registered contact-law pieces, compiled into one
-// force kernel each for instruction-set path P (dem/isa.hpp).  Included only by
-// the kernels_<path>.cpp files, one per path, which compile in parallel.
+// force kernel each for instruction-set path P (dem/isa.hpp), with and without
+// the dissipation tally (kTally).  Included only by the kernels_<path>[_tally].cpp
+// files, one per path and tally, which compile in parallel.
 // Adding a piece: list it in its TypeList here.
 #pragma once
 
@@ -26,38 +27,38 @@ std::vector<std::string> names(TypeList<T...>) {
   return {T::kName...};
 }
 
-template <isa::Path P, class N, class D, class T, class R>
+template <isa::Path P, bool kTally, class N, class D, class T, class R>
 bool match(const ContactModelSpec& s, ContactKernels& out) {
   if (s.normal != N::kName || s.damping != D::kName || s.tangential != T::kName || s.rolling != R::kName) return false;
   using Law = ContactLaw<N, D, T, R>;
-  out.forces = &compute_forces<Law, P>;
+  (kTally ? out.forces_tally : out.forces) = &compute_forces<Law, P, kTally>;
   out.elastic_energy = &contact_energy<Law>;
   out.tangential_history = Law::kTangentialHistory;
   out.rolling_history = Law::kRollingHistory;
   return true;
 }
 
-template <isa::Path P, class N, class D, class T, class... R>
+template <isa::Path P, bool kTally, class N, class D, class T, class... R>
 bool over_rolling(const ContactModelSpec& s, ContactKernels& out, TypeList<R...>) {
-  return (match<P, N, D, T, R>(s, out) || ...);
+  return (match<P, kTally, N, D, T, R>(s, out) || ...);
 }
-template <isa::Path P, class N, class D, class... T>
+template <isa::Path P, bool kTally, class N, class D, class... T>
 bool over_tangential(const ContactModelSpec& s, ContactKernels& out, TypeList<T...>) {
-  return (over_rolling<P, N, D, T>(s, out, Rollings{}) || ...);
+  return (over_rolling<P, kTally, N, D, T>(s, out, Rollings{}) || ...);
 }
-template <isa::Path P, class N, class... D>
+template <isa::Path P, bool kTally, class N, class... D>
 bool over_damping(const ContactModelSpec& s, ContactKernels& out, TypeList<D...>) {
-  return (over_tangential<P, N, D>(s, out, Tangentials{}) || ...);
+  return (over_tangential<P, kTally, N, D>(s, out, Tangentials{}) || ...);
 }
-template <isa::Path P, class... N>
+template <isa::Path P, bool kTally, class... N>
 bool over_normal(const ContactModelSpec& s, ContactKernels& out, TypeList<N...>) {
-  return (over_damping<P, N>(s, out, Dampings{}) || ...);
+  return (over_damping<P, kTally, N>(s, out, Dampings{}) || ...);
 }
 
-// the kernels of composition `s` on path P; false if no piece matches
-template <isa::Path P>
+// the kernels of composition `s` on path P, with or without the tally; false if no piece matches
+template <isa::Path P, bool kTally>
 bool compose(const ContactModelSpec& s, ContactKernels& out) {
-  return over_normal<P>(s, out, Normals{});
+  return over_normal<P, kTally>(s, out, Normals{});
 }
 
 }  // namespace augur::dem::detail

@@ -1,6 +1,6 @@
-// The force kernels of every contact-law composition on the avx2 path (dem/isa.hpp).
+// The force kernels of every contact-law composition on the avx2 path (dem/isa.hpp), without the dissipation tally.
 #include "dem/contact/compose.hpp"
 
 namespace augur::dem::detail {
-template bool compose<isa::Path::avx2>(const ContactModelSpec&, ContactKernels&);
+template bool compose<isa::Path::avx2, false>(const ContactModelSpec&, ContactKernels&);
 }  // namespace augur::dem::detail

@@ -8,10 +8,13 @@
 namespace augur::dem {
 
 namespace detail {
-// compiled in kernels_<path>.cpp
-extern template bool compose<isa::Path::avx512>(const ContactModelSpec&, ContactKernels&);
-extern template bool compose<isa::Path::avx2>(const ContactModelSpec&, ContactKernels&);
-extern template bool compose<isa::Path::baseline>(const ContactModelSpec&, ContactKernels&);
+// compiled in kernels_<path>.cpp and kernels_<path>_tally.cpp
+extern template bool compose<isa::Path::avx512, false>(const ContactModelSpec&, ContactKernels&);
+extern template bool compose<isa::Path::avx2, false>(const ContactModelSpec&, ContactKernels&);
+extern template bool compose<isa::Path::baseline, false>(const ContactModelSpec&, ContactKernels&);
+extern template bool compose<isa::Path::avx512, true>(const ContactModelSpec&, ContactKernels&);
+extern template bool compose<isa::Path::avx2, true>(const ContactModelSpec&, ContactKernels&);
+extern template bool compose<isa::Path::baseline, true>(const ContactModelSpec&, ContactKernels&);
 }  // namespace detail
 
 namespace {
@@ -42,9 +45,9 @@ ContactKernels find_contact_kernels(const ContactModelSpec& spec, isa::Path path
   check("rolling", spec.rolling, rolling_law_names());
   ContactKernels k;
   switch (path) {
-    case isa::Path::avx512: detail::compose<isa::Path::avx512>(spec, k); break;
-    case isa::Path::avx2: detail::compose<isa::Path::avx2>(spec, k); break;
-    case isa::Path::baseline: detail::compose<isa::Path::baseline>(spec, k); break;
+    case isa::Path::avx512: detail::compose<isa::Path::avx512, false>(spec, k), detail::compose<isa::Path::avx512, true>(spec, k); break;
+    case isa::Path::avx2: detail::compose<isa::Path::avx2, false>(spec, k), detail::compose<isa::Path::avx2, true>(spec, k); break;
+    case isa::Path::baseline: detail::compose<isa::Path::baseline, false>(spec, k), detail::compose<isa::Path::baseline, true>(spec, k); break;
   }
   return k;
 }

@@ -13,7 +13,8 @@
 namespace augur::dem {
 
 struct ContactKernels {
-  ForceKernel forces = nullptr;
+  ForceKernel forces = nullptr;        // without the dissipation tally
+  ForceKernel forces_tally = nullptr;  // with it (Model::energy_tally)
   EnergyKernel elastic_energy = nullptr;
   bool tangential_history = false;
   bool rolling_history = false;
