@@ -3,13 +3,15 @@
 // A scenario (default: 0.6 s of scenarios/screw_startup_dol.yaml) run with 1
 // and with N threads (default 2), first on the machine as it is, then with
 // `--busy B` other processes (default 1) each keeping a core busy (a spinning
-// child process, the "other job" beside a run).  Each run goes through
+// child process pinned to a core, in a session of its own: the "other job"
+// beside a run).  Each run goes through
 // app::run_scenario (set-up, output included) in this process; the rounds
 // alternate 1 and N threads, and the fastest of each counts.  The N-thread
 // state hash must be the same with and without the busy processes (the
 // results depend on the thread count only, not on scheduling), and N threads
 // must not be slower than one.  Also printed: the default thread count
 // (dem::free_cores) each condition gives.
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/types.h>
@@ -105,16 +107,33 @@ int parse(const std::vector<std::string>& args, Options& o) {
   return 0;
 }
 
-// Processes that each keep a core busy until stopped (and die with this process).
+// Processes that each keep a core busy until stopped (and die with this
+// process): the k-th pinned to the k-th last CPU of this process's set, each
+// in a session of its own, as another job is (with the kernel's autogroup
+// scheduling a child in this session would share this process's CPU share
+// instead of competing with it as another job does).
 class BusyCores {
  public:
   explicit BusyCores(int n) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    std::vector<int> cpus;
+    if (sched_getaffinity(0, sizeof set, &set) == 0)
+      for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &set)) cpus.push_back(c);
     for (int k = 0; k < n; ++k) {
       std::fflush(stdout);
       std::fflush(stderr);
       const pid_t pid = fork();
       if (pid == 0) {
+        setsid();
         prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (k < static_cast<int>(cpus.size())) {
+          cpu_set_t one;
+          CPU_ZERO(&one);
+          CPU_SET(cpus[cpus.size() - 1 - static_cast<std::size_t>(k)], &one);
+          sched_setaffinity(0, sizeof one, &one);
+        }
         volatile unsigned long x = 0;
         for (;;) x = x + 1;
       }
