@@ -248,13 +248,15 @@ class Runner {
     }
     // the particles' energy ledger (dem/model.hpp EnergyLedger), integrals since the start
     const dem::EnergyLedger& E = s.energy;
-    col("dissipated_J", "J", [&E] { return E.dissipated_J(); });
-    col("dissipated_pair_normal_J", "J", [&E] { return E.pair_normal_J; });
-    col("dissipated_pair_tangential_J", "J", [&E] { return E.pair_tangential_J; });
-    col("dissipated_pair_rolling_J", "J", [&E] { return E.pair_rolling_J; });
-    col("dissipated_wall_normal_J", "J", [&E] { return E.wall_normal_J; });
-    col("dissipated_wall_tangential_J", "J", [&E] { return E.wall_tangential_J; });
-    col("dissipated_wall_rolling_J", "J", [&E] { return E.wall_rolling_J; });
+    if (sc_.model.energy_tally) {  // output.energy_balance: the contact dissipation is tallied
+      col("dissipated_J", "J", [&E] { return E.dissipated_J(); });
+      col("dissipated_pair_normal_J", "J", [&E] { return E.pair_normal_J; });
+      col("dissipated_pair_tangential_J", "J", [&E] { return E.pair_tangential_J; });
+      col("dissipated_pair_rolling_J", "J", [&E] { return E.pair_rolling_J; });
+      col("dissipated_wall_normal_J", "J", [&E] { return E.wall_normal_J; });
+      col("dissipated_wall_tangential_J", "J", [&E] { return E.wall_tangential_J; });
+      col("dissipated_wall_rolling_J", "J", [&E] { return E.wall_rolling_J; });
+    }
     col("particle_energy_inserted_J", "J", [&E] { return E.inserted_J; });
     col("particle_energy_discharged_J", "J", [&E] { return E.discharged_J; });
     col("particle_energy_lost_J", "J", [&E] { return E.lost_J; });
@@ -347,9 +349,11 @@ class Runner {
     h.max_overlap_ratio = row_.r.max_overlap_ratio;
     h.lost_kg = s.ledger.lost_kg;
     h.inserted_kg = s.ledger.inserted_kg;
-    const Balance b = energy_balance([this](const std::string& name) { return row_value(first_row_, name); });
-    h.energy_residual_J = b.residual_J;
-    h.energy_gross_J = b.gross_J;
+    if (sc_.model.energy_tally) {  // without the tally the dissipation, and so the balance, is unknown
+      const Balance b = energy_balance([this](const std::string& name) { return row_value(first_row_, name); });
+      h.energy_residual_J = b.residual_J;
+      h.energy_gross_J = b.gross_J;
+    }
     // fastest wall surface: v at the axis point plus the turning part, bounded by the reach (dem::Wall::Reach)
     for (std::size_t w = 0; w < reach_.size() && w < s.walls.size(); ++w) {
       const dem::WallState& ws = s.walls[w];
@@ -601,13 +605,20 @@ class Runner {
   }
   io::JsonValue energy_balance_json(const io::SeriesTable& t) const {
     if (t.rows.empty()) return nullptr;
+    // without the tally (output.energy_balance: false, the default) the contact
+    // dissipation is not known, so no balance is claimed
+    if (!sc_.model.energy_tally)
+      return io::JsonValue::Object{{"tallied", false},
+                                   {"note", "the contact dissipation is not tallied; set output.energy_balance: true "
+                                            "(or --set output.energy_balance=true) for the energy balance"}};
     auto start = [&](const std::string& name) {
       const std::size_t i = t.column(name);
       return i < t.rows.front().size() ? t.rows.front()[i] : 0.0;
     };
     Balance b = energy_balance(start);
     const double scale = std::max(std::fabs(b.in_J), std::fabs(b.out_J));
-    return io::JsonValue::Object{{"window_s", io::JsonValue::Array{start("time_s"), sim_->state().time_s}},
+    return io::JsonValue::Object{{"tallied", true},
+                                 {"window_s", io::JsonValue::Array{start("time_s"), sim_->state().time_s}},
                                  {"in_J", std::move(b.in)},
                                  {"out_J", std::move(b.out)},
                                  {"total_in_J", b.in_J},
