@@ -118,6 +118,7 @@ int cmd_run(const std::vector<std::string>& a) {
       return kExitOk;
     } else if (a[i] == "--out") {
       out = value_of(a, i);
+      if (out.empty()) throw BadArgs{"--out '': expected a folder (leave --out out for runs/<scenario name>)"};
     } else if (a[i] == "--set") {
       sets.push_back(value_of(a, i));
     } else if (a[i] == "--threads") {

@@ -1087,7 +1087,15 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   Obj root(src, doc, "");
   const std::int64_t version = root.integer("augur", -1, std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
   if (version != 1) root.fail("augur", "the scenario format version this program reads: augur: 1 (required)");
+  // the run's name names its folder runs/<name>: one path component of plain characters
+  const bool named = root.has("name");
   sc.name = root.str("name", std::filesystem::path(path).stem().string());
+  if (!valid_name(sc.name) || sc.name == "." || sc.name == "..") {
+    const std::string rule = "a run name of letters, digits and _ . + - other than '.' and '..' (it names the folder runs/<name>)";
+    if (named) root.fail("name", rule);
+    throw ScenarioError(path + ": the file name gives the run name '" + sc.name + "', which cannot name a folder: give name: " +
+                        rule);
+  }
   sc.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   dem::Model& m = sc.model;
 

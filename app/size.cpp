@@ -384,6 +384,7 @@ int size_command(const std::vector<std::string>& a) {
       catalogue_given = true;
     } else if (a[i] == "--out") {
       out = value();
+      if (out.empty()) throw ScenarioError("augur size --out '': expected a folder (leave --out out for the default)");
     } else if (a[i] == "--rpm") {
       rpm = parse_number(arg, value(), 1e-9);
     } else if (a[i] == "--ramp") {

@@ -354,6 +354,7 @@ int sweep_command(const std::vector<std::string>& a, const std::string& exe) {
       sets.push_back(value());
     } else if (a[i] == "--out") {
       out = value();
+      if (out.empty()) bad("--out", "'' is not a folder (leave --out out for the default)");
     } else if (a[i] == "--jobs") {
       const std::string v = value();
       double x = 0;

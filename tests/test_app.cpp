@@ -105,6 +105,12 @@ struct BadCase {
 TEST(ScenarioLoader, BadInputsGiveOneClearMessage) {
   const std::vector<BadCase> cases = {
       {"unknown key", "seed: 3", "seed: 3\nsede: 4", R"(^case\.yaml:4: sede: unknown key; expected one of .*seed)"},
+      // the run name names the folder runs/<name> (issue 8 part 3, item 6)
+      {"run name leaving runs/", "name: base", "name: ../../esc",
+       R"(^case\.yaml:2: name: '\.\./\.\./esc'; expected a run name of letters, digits and _ \. \+ - other than '\.' and '\.\.' \(it names the folder runs/<name>\))"},
+      {"empty run name", "name: base", "name: ''", R"(^case\.yaml:2: name: ''; expected a run name of letters)"},
+      {"run name '..'", "name: base", "name: ..", R"(^case\.yaml:2: name: '\.\.'; expected a run name of letters)"},
+      {"Latin-1 run name", "name: base", "name: caf\xe9", R"(^case\.yaml:2: name: .*; expected a run name of letters)"},
       {"unknown nested key", "    poisson_ratio: 0.3", "    poisson_ratio: 0.3\n    poison: 1",
        R"(^case\.yaml:12: materials\[0\]\.poison: unknown key; expected one of .*poisson_ratio)"},
       {"wrong type", "  end_s: 0.01", "  end_s: soon", R"(^case\.yaml:5: time\.end_s: 'soon'; expected a number)"},
@@ -598,6 +604,14 @@ TEST(Cli, ExitCodesAndHelp) {
   EXPECT_EQ(rc("run --frobnicate"), 2);
   EXPECT_EQ(rc("frobnicate"), 2);
   EXPECT_EQ(rc("run --resume " + (d / "nothing").string()), 2);
+  // --out '' is not a folder (issue 8 part 3, item 12)
+  EXPECT_EQ(rc("run " + std::string(AUGUR_SOURCE_DIR) + "/scenarios/settle.yaml --out ''"), 2);
+  EXPECT_NE(slurp(d / "out.txt").find("--out '': expected a folder"), std::string::npos) << slurp(d / "out.txt");
+  // a run named by its file: the file name must be a usable folder name
+  EXPECT_NE(error_of(replace(kBase, "name: base\n", ""), "my case.yaml")
+                .find("my case.yaml: the file name gives the run name 'my case', which cannot name a folder: give name:"),
+            std::string::npos)
+      << error_of(replace(kBase, "name: base\n", ""), "my case.yaml");
   // a fill that cannot fit: exit 2 with the fill's line
   std::ofstream(d / "full.yaml") << replace(kBase, "count: 300", "count: 30000");
   EXPECT_EQ(rc("run " + (d / "full.yaml").string() + " --out " + (d / "full").string()), 2);

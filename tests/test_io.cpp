@@ -680,3 +680,13 @@ TEST(Json, WritesNestedValuesAtomically) {
             "  \"ledger\": {\n    \"inserted_kg\": 2,\n    \"empty\": {}\n  }\n}\n");
   EXPECT_EQ(to_json(JsonValue::Array{1, JsonValue::Object{{"a", false}}}, 0), "[1,{\"a\":false}]");
 }
+
+// Strings stay valid UTF-8 whatever bytes they hold (issue 8 part 3, item 6: a Latin-1 byte made
+// summary.json invalid): well-formed sequences pass, anything else becomes U+FFFD.
+TEST(Json, StringsAreAlwaysValidUtf8) {
+  EXPECT_EQ(to_json(JsonValue(std::string("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80")), 0), "\"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\"");
+  EXPECT_EQ(to_json(JsonValue(std::string("caf\xe9")), 0), "\"caf\\ufffd\"");                 // Latin-1
+  EXPECT_EQ(to_json(JsonValue(std::string("\xc0\xaf")), 0), "\"\\ufffd\\ufffd\"");           // overlong '/'
+  EXPECT_EQ(to_json(JsonValue(std::string("\xed\xa0\x80")), 0), "\"\\ufffd\\ufffd\\ufffd\""); // a surrogate
+  EXPECT_EQ(to_json(JsonValue(std::string("\xe2\x82")), 0), "\"\\ufffd\\ufffd\"");           // cut short
+}
