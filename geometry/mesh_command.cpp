@@ -298,6 +298,8 @@ int cmd_inspect(const std::vector<std::string>& a) {
     } else if (a[i] == "--deflection") {
       const std::string v = value_of(a, i);
       co.linear_deflection_m = number("--deflection", v);
+      if (!(co.linear_deflection_m > 0))  // 0 would silently mean "the default" (issue 8 part 3, item 12)
+        throw BadArgs{"--deflection " + v + ": expected a positive tessellation tolerance in metres"};
     } else if (a[i] == "--axis-point") {
       const std::string v = value_of(a, i);
       ap = parse_vec("--axis-point", v);

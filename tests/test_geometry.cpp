@@ -628,6 +628,9 @@ TEST(MeshReaders, TinyInputsWithUnboundedCostAreRefused) {
        R"(screw_sample\.step': a tessellation deflection of 2e-10 m would give about .* triangles \(more than 1000000\); give a deflection of at least .* m \(--deflection)"},
       // ran for minutes
       {{"inspect", step, "--deflection", "1e-7"}, R"(a tessellation deflection of 1e-07 m would give about)"},
+      // silently accepted (item 12): 0 meant "the default", -1 the same
+      {{"inspect", step, "--deflection", "0"}, R"(--deflection 0: expected a positive tessellation tolerance in metres)"},
+      {{"inspect", step, "--deflection", "-1"}, R"(--deflection -1: expected a positive tessellation tolerance in metres)"},
       // blocked forever
       {{"inspect", tmp("pipe.stl"), "--unit", "mm"}, R"(pipe\.stl' is not a regular file \(a FIFO, device or socket\))"},
       // STEP carries its units: a contradicting scale is refused
