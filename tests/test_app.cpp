@@ -675,7 +675,8 @@ std::pair<int, int> kill_and_resume(const std::string& tag, int points) {
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(sh("run " + (d / "case.yaml").string() + " --out " + (d / "whole").string()), 0);
+  // one thread in every run: the default is the cores free at each start, which may differ between them
+  EXPECT_EQ(sh("run " + (d / "case.yaml").string() + " --out " + (d / "whole").string() + " --threads 1"), 0);
   const double whole_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string whole_csv = slurp(d / "whole" / "series.csv");
   int killed = 0, passed = 0, resumed = 0;
@@ -684,7 +685,7 @@ std::pair<int, int> kill_and_resume(const std::string& tag, int points) {
     const pid_t pid = fork();
     if (pid == 0) {
       execl(augur.c_str(), augur.c_str(), "run", (d / "case.yaml").c_str(), "--out", out.c_str(), "--quiet",
-            "--checkpoint-every", "1", nullptr);
+            "--threads", "1", "--checkpoint-every", "1", nullptr);
       _exit(99);
     }
     // kill times spread over the run (golden-ratio sequence)
