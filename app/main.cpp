@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
     }
     if (cmd == "run") return cmd_run(args);
     if (cmd == "check") return cmd_check(args);
-    if (cmd == "sweep") return augur::app::sweep_command(args, "/proc/self/exe");
+    if (cmd == "sweep") return augur::app::sweep_command(args);
     if (cmd == "bench") return cmd_bench(args);
     if (cmd == "size") return augur::app::size_command(args);
     if (cmd == "mesh") return augur::geometry::mesh_command(args);

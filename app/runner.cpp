@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <cstdarg>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <variant>
 
+#include "app/case.hpp"
 #include "app/checkpoint.hpp"
 #include "app/transient.hpp"
 #include "app/estimates.hpp"
@@ -30,26 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// --- interruption -------------------------------------------------------------
-std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
-
-struct SignalGuard {
-  struct sigaction old_int {}, old_term {};
-  SignalGuard() {
-    g_signal.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
-
 // --- the run ------------------------------------------------------------------
 
 // Series rows are buffered (each flush reopens run.h5 and extends every column) and
@@ -57,23 +39,34 @@ struct SignalGuard {
 constexpr io::OutputOptions kOutput{.flush_rows = 256};
 constexpr double kFlushWall_s = 1.0;
 
+// printf to the run's log (RunControl::log; nullptr: silent)
+[[gnu::format(printf, 2, 3)]] void say(std::FILE* log, const char* fmt, ...) {
+  if (!log) return;
+  va_list ap;
+  va_start(ap, fmt);
+  std::vfprintf(log, fmt, ap);
+  va_end(ap);
+  std::fflush(log);
+}
+
 class Runner {
  public:
-  Runner(const Scenario& sc, const RunOptions& opt, fs::path dir)
-      : sc_(sc), opt_(opt), dir_(std::move(dir)), health_(sc.health, sc.step_bound.speed_limit_m_s) {
+  Runner(const Scenario& sc, const RunControl& ctl)
+      : sc_(sc), ctl_(ctl), dir_(ctl.out_dir), health_(sc.health, sc.step_bound.speed_limit_m_s) {
     for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
       load_cells_.emplace_back(k < sc_.load_cell_tau_s.size() ? sc_.load_cell_tau_s[k] : kDefaultLoadCellTau_s);
     for (const dem::Wall& w : sc_.model.walls) reach_.push_back(w.reach(sc_.model.domain.lo, sc_.model.domain.hi));
   }
 
-  int start() {
+  // A new run from the fills.
+  Result start() {
     try {
       sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
       make_machine();
     } catch (const std::invalid_argument& e) {
       throw ScenarioError(sc_.path + ": " + e.what());
     }
-    sim_->set_threads(opt_.threads);
+    sim_->set_threads(ctl_.threads);
     for (std::size_t k = 0; k < sc_.fills.size(); ++k) {
       try {
         sim_->fill(sc_.fills[k]);
@@ -83,30 +76,62 @@ class Runner {
     }
     sim_->refresh_forces();
     if (coupling_) coupling_->begin();
+    last_outlet_kg_.assign(sc_.model.outlets.size(), 0.0);
+    last_row_time_s_ = 0;
+    create_output();
+    record(true);
+    return loop();
+  }
+
+  // A new run from the state in another run folder's checkpoint (Case::from_checkpoint):
+  // the series and the summary's windows start there.
+  Result start_from(const fs::path& from) {
+    restore((from / "checkpoint.bin").string());
+    create_output();
+    record(true);
+    return loop();
+  }
+
+  // The run in dir_ continued from its checkpoint (augur run --resume).
+  Result resume() {
+    const dem::State& s = restore((dir_ / "checkpoint.bin").string());
+    make_columns();
+    out_.emplace(io::RunOutput::reopen(dir_, s.step, {sc_.text, sc_.seed, ctl_.threads}, column_names(), kOutput));
+    // the rows before the checkpoint: the summary's means and the energy balance start at the first
+    table_.rows = out_->written_rows();
+    if (!table_.rows.empty()) first_row_ = table_.rows.front();
+    say(ctl_.log, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(), static_cast<long long>(s.step), s.time_s);
+    return loop();
+  }
+
+ private:
+  bool writes() const { return !dir_.empty(); }
+
+  // the output folder of a new run (nothing when in memory only)
+  void create_output() {
+    make_columns();
+    if (!writes()) return;
     fs::create_directories(dir_);
     // a new run: nothing of an earlier run in this folder may be resumed or read as this one's
     for (const char* f : {"checkpoint.bin", "checkpoint.json", "summary.json"}) fs::remove(dir_ / f);
     io::write_file_atomic(dir_ / "scenario.yaml", sc_.text);
     io::write_file_atomic(dir_ / "source_path.txt", fs::absolute(sc_.path).string());
-    make_columns();
-    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, opt_.threads}, column_names(), kOutput));
-    last_outlet_kg_.assign(sc_.model.outlets.size(), 0.0);
-    last_row_time_s_ = 0;
-    record(true);
-    return loop();
+    out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, ctl_.threads}, column_names(), kOutput));
   }
 
-  int resume() {
+  // The solver, the machine and the runner's own memory from a checkpoint file.
+  const dem::State& restore(const std::string& file) {
     std::vector<double> extra;
-    const dem::State s = read_checkpoint((dir_ / "checkpoint.bin").string(), &extra);
+    const dem::State s = read_checkpoint(file, &extra);
     sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
     make_machine();
-    sim_->set_threads(opt_.threads);
+    sim_->set_threads(ctl_.threads);
     sim_->restore(s);
     // extra: the runner's row memory (1 + outlets), then the machine (15 + 8 + 13), then the load cells (2 per outlet)
     const std::size_t nout = sc_.model.outlets.size(), nrun = 1 + nout, nmach = coupling_ ? 36 : 0;
     if (extra.size() != nrun + nmach + 2 * nout)
-      throw std::runtime_error("checkpoint.bin does not match this scenario (outlets or machine differ)");
+      throw ScenarioError(file + ": this checkpoint is of a scenario with other outlets or another machine; start from a "
+                          "checkpoint of this scenario, or run it from its fills");
     last_row_time_s_ = extra[0];
     last_outlet_kg_.assign(extra.begin() + 1, extra.begin() + static_cast<long>(nrun));
     if (coupling_) {
@@ -117,19 +142,10 @@ class Runner {
     }
     const std::size_t c0 = nrun + nmach;
     for (std::size_t k = 0; k < nout; ++k) load_cells_[k].load(extra[c0 + 2 * k], extra[c0 + 2 * k + 1]);
-    make_columns();
-    out_.emplace(io::RunOutput::reopen(dir_, s.step, {sc_.text, sc_.seed, opt_.threads}, column_names(), kOutput));
-    // the start of the energy balance the health check follows: the run's first row
-    const io::SeriesTable series = io::read_series_csv(dir_ / "series.csv");
-    if (!series.rows.empty()) first_row_ = series.rows.front();
-    std::fprintf(stderr, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(),
-                 static_cast<long long>(s.step), s.time_s);
-    return loop();
+    return sim_->state();
   }
 
- private:
-  int loop() {
-    SignalGuard guard;
+  Result loop() {
     const double dt = sc_.model.dt_s;
     const std::int64_t total = std::max<std::int64_t>(1, std::llround(std::ceil(sc_.end_s / dt - 1e-9)));
     const std::int64_t every_row = std::max<std::int64_t>(1, std::llround(sc_.series_interval_s / dt));
@@ -139,8 +155,12 @@ class Runner {
     auto last_progress = t0, last_checkpoint = t0, last_flush = t0;
     const std::int64_t step0 = sim_->state().step;
     double particle_steps = 0;
-    const bool tty = isatty(STDERR_FILENO);
-    int status = kExitOk;
+    RunStatus status = RunStatus::completed;
+    auto progress = [&](std::int64_t k, double wall, bool last) {
+      const double rate = static_cast<double>(k - step0) / std::max(wall, 1e-9);
+      ctl_.on_progress(Progress{sim_->state().time_s, sc_.end_s, k, total, rate, particle_steps / std::max(wall, 1e-9),
+                                sim_->state().particles.size(), static_cast<double>(total - k) / rate, last});
+    };
     while (sim_->state().step < total) {
       if (coupling_)
         coupling_->step();
@@ -153,54 +173,71 @@ class Runner {
       const bool snap = (every_snap && k % every_snap == 0) || last;
       record(false, k % every_row == 0 || last, snap);
       if (failure_) {
-        status = kExitFailed;
+        status = RunStatus::failed;
         if (!snap) record(false, false, true);  // the state that failed, for a look in ParaView
         break;
       }
       const auto now = clock::now();
       const double wall = std::chrono::duration<double>(now - t0).count();
-      if (opt_.progress && (std::chrono::duration<double>(now - last_progress).count() > (tty ? 1.0 : 10.0) || last)) {
+      if (ctl_.on_progress && (std::chrono::duration<double>(now - last_progress).count() > ctl_.progress_interval_s || last)) {
         last_progress = now;
-        const double rate = static_cast<double>(k - step0) / std::max(wall, 1e-9);
-        std::fprintf(stderr, "%st = %.4g / %.4g s  step %lld/%lld  %.3g steps/s  %.3g particle-steps/s  N = %zu  ETA %s%s",
-                     tty ? "\r" : "", sim_->state().time_s, sc_.end_s, static_cast<long long>(k),
-                     static_cast<long long>(total), rate, particle_steps / std::max(wall, 1e-9),
-                     sim_->state().particles.size(), clock_text(static_cast<double>(total - k) / rate).c_str(),
-                     tty ? "   " : "\n");
-        std::fflush(stderr);
+        progress(k, wall, last);
       }
-      const bool asked = opt_.interrupt_after_steps >= 0 && k - step0 >= opt_.interrupt_after_steps;
-      if (g_signal.load() != 0 || asked) {
-        if (!last) status = kExitInterrupted;
+      const bool asked = ctl_.interrupt_after_steps >= 0 && k - step0 >= ctl_.interrupt_after_steps;
+      if ((ctl_.stop && ctl_.stop()) || asked) {
+        if (!last) status = RunStatus::interrupted;
         break;
       }
-      if (std::chrono::duration<double>(now - last_flush).count() > kFlushWall_s) {
+      if (out_ && std::chrono::duration<double>(now - last_flush).count() > kFlushWall_s) {
         last_flush = now;
         out_->flush();
       }
-      if (opt_.checkpoint_interval_s > 0 && std::chrono::duration<double>(now - last_checkpoint).count() > opt_.checkpoint_interval_s) {
+      if (ctl_.checkpoint_interval_s > 0 && std::chrono::duration<double>(now - last_checkpoint).count() > ctl_.checkpoint_interval_s) {
         last_checkpoint = now;
         checkpoint();
       }
     }
-    if (opt_.progress && tty) std::fprintf(stderr, "\n");
-    if (!failure_) checkpoint();  // a failed state is not worth resuming: the last checkpoint stays
-    out_->flush();
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-    write_summary(failure_ ? "failed" : status == kExitOk ? "completed" : "interrupted", wall, particle_steps,
-                  sim_->state().step - step0);
-    out_->close();
+    if (ctl_.on_progress && status != RunStatus::completed) progress(sim_->state().step, wall, true);
+    if (!failure_) checkpoint();  // a failed state is not worth resuming: the last checkpoint stays
+    Result res;
+    res.summary = make_summary(status, wall, particle_steps, sim_->state().step - step0);
+    if (out_) {
+      out_->flush();
+      io::write_json(dir_ / "summary.json", to_json(res.summary));
+      out_->close();
+    }
+    report(res.summary);
+    std::vector<std::string> units;
+    for (const SeriesColumn& c : cols_) units.push_back(c.unit);
+    res.series = Series::from_table(table_, units);
+    return res;
+  }
+
+  // the warnings and the failure or interruption line
+  void report(const Summary& s) const {
+    const dem::MassLedger& L = sim_->state().ledger;
+    if (s.mass.inlet_backlog_kg > 0.05 * std::max(L.inserted_kg, 1e-30))
+      say(ctl_.log, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n",
+          s.mass.inlet_backlog_kg);
+    if (L.lost > 0)
+      say(ctl_.log, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",
+          static_cast<long long>(L.lost), L.lost_kg);
+    const std::string where = writes() ? dir_.string() : std::string("the result (no output folder)");
     if (failure_) {
       std::string also;
       for (const std::string& c : failure_->also) also += (also.empty() ? "; also broken: " : ", ") + c;
-      std::fprintf(stderr, "augur: the run FAILED at step %lld (t = %.6g s): %s: %s%s; the output up to then is in %s\n",
-                   static_cast<long long>(failure_->step), failure_->time_s, failure_->check.c_str(),
-                   failure_->reason.c_str(), also.c_str(), dir_.c_str());
+      say(ctl_.log, "augur: the run FAILED at step %lld (t = %.6g s): %s: %s%s; the output up to then is in %s\n",
+          static_cast<long long>(failure_->step), failure_->time_s, failure_->check.c_str(), failure_->reason.c_str(),
+          also.c_str(), where.c_str());
     }
-    if (status == kExitInterrupted)
-      std::fprintf(stderr, "augur: interrupted at step %lld; checkpoint written. Continue with: augur run --resume %s\n",
-                   static_cast<long long>(sim_->state().step), dir_.c_str());
-    return status;
+    if (s.status == RunStatus::interrupted) {
+      if (writes())
+        say(ctl_.log, "augur: interrupted at step %lld; checkpoint written. Continue with: augur run --resume %s\n",
+            static_cast<long long>(sim_->state().step), dir_.c_str());
+      else
+        say(ctl_.log, "augur: interrupted at step %lld\n", static_cast<long long>(sim_->state().step));
+    }
   }
 
   // The time-series columns, one table: name, unit and how the value is read.
@@ -304,6 +341,7 @@ class Runner {
       col_index_.emplace(c.name, col_names_.size());
       col_names_.push_back(c.name);
     }
+    table_.names = col_names_;
   }
 
   std::vector<io::Column> column_names() const {
@@ -322,7 +360,7 @@ class Runner {
   void record(bool first, bool row = true, bool snap = true) {
     const dem::State& s = sim_->state();
     if (first) snap = row = true;
-    if (snap) out_->write_snapshot(s);
+    if (snap && out_) out_->write_snapshot(s);
     if (!row) return;
     row_.e = sim_->energies();
     row_.r = sim_->report();
@@ -333,9 +371,11 @@ class Runner {
     // row memory
     last_outlet_kg_ = s.ledger.outlet_kg;
     last_row_time_s_ = s.time_s;
-    out_->append_row(v);
+    if (out_) out_->append_row(v);
+    if (ctl_.on_row) ctl_.on_row(col_names_, v);
     if (first) first_row_ = v;
     if (!failure_) failure_ = check_health(v);
+    table_.rows.push_back(std::move(v));
   }
 
   // The health checks of this row (app/health.hpp).
@@ -384,12 +424,13 @@ class Runner {
   }
 
   void checkpoint() {
+    if (!out_) return;
     out_->flush();
     write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra_state());
     io::write_json(dir_ / "checkpoint.json",
                    io::JsonValue::Object{{"step", sim_->state().step},
                                          {"time_s", sim_->state().time_s},
-                                         {"threads", opt_.threads}});
+                                         {"threads", ctl_.threads}});
   }
 
   // Everything beyond the DEM state that the future depends on (checkpoint and state hash).
@@ -422,93 +463,67 @@ class Runner {
     return h;
   }
 
-  void write_summary(const std::string& status, double wall_s, double particle_steps, std::int64_t steps) {
+  Summary make_summary(RunStatus status, double wall_s, double particle_steps, std::int64_t steps) {
     const dem::State& s = sim_->state();
     const dem::MassLedger& L = s.ledger;
-    const double present = sim_->particle_mass_kg();
-    const dem::Energies e = sim_->energies();
-    double backlog = 0;  // mass the inlets owed but could not place (blocked inlet region)
-    for (double d : L.inlet_debt_kg) backlog += d;
-    // the series as written (so a resumed run reports the same): read once, for every block below
-    out_->flush();
-    const io::SeriesTable series = io::read_series_csv(dir_ / "series.csv");
-    io::JsonValue::Object outlets, walls;
-    for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
-      outlets.emplace_back(sc_.model.outlets[k].name,
-                           io::JsonValue::Object{{"discharged_kg", L.outlet_kg[k]},
-                                                 {"mean_mass_flow_kg_s", s.time_s > 0 ? L.outlet_kg[k] / s.time_s : 0.0}});
     const dem::StepReport& r = sim_->report();
-    for (std::size_t w = 0; w < sc_.model.walls.size() && w < r.wall_loads.size(); ++w) {
-      const dem::WallLoad& l = r.wall_loads[w];
-      walls.emplace_back(sc_.model.walls[w].name,
-                         io::JsonValue::Object{{"force_N", io::JsonValue::Array{l.force_N.x, l.force_N.y, l.force_N.z}},
-                                               {"torque_Nm", io::JsonValue::Array{l.torque_Nm.x, l.torque_Nm.y, l.torque_Nm.z}}});
-    }
-    char hash[32];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(full_hash()));
     const StepBound& b = sc_.step_bound;
-    io::write_summary_json(
-        dir_ / "summary.json",
-        io::JsonValue::Object{
-            {"scenario", sc_.name},
-            {"status", status},
-            {"failure", failure_ ? io::JsonValue(io::JsonValue::Object{{"check", failure_->check},
-                                                                      {"reason", failure_->reason},
-                                                                      {"step", failure_->step},
-                                                                      {"time_s", failure_->time_s},
-                                                                      {"also", also_json()}})
-                                 : io::JsonValue(nullptr)},
-            {"seed", static_cast<std::int64_t>(sc_.seed)},
-            {"threads", opt_.threads},
-            {"kernel_path", std::string(isa::native_build() ? "native" : isa::name(sim_->isa_path()))},
-            {"step", s.step},
-            {"simulated_time_s", s.time_s},
-            {"time_step_s", sc_.model.dt_s},
-            {"rayleigh_time_s", b.rayleigh_time_s},
-            {"hertz_contact_time_s", b.contact_time_s},
-            {"time_step_bound_s", b.bound_s},
-            {"wall_time_s", wall_s},
-            {"steps_per_s", static_cast<double>(steps) / std::max(wall_s, 1e-9)},
-            {"particle_steps_per_s", particle_steps / std::max(wall_s, 1e-9)},
-            {"particles", static_cast<std::int64_t>(s.particles.size())},
-            {"pair_contacts", r.pair_contacts},
-            {"wall_contacts", r.wall_contacts},
-            {"neighbour_list_builds", s.list_builds},
-            {"kinetic_energy_J", e.kinetic_translational_J + e.kinetic_rotational_J},
-            {"mass",
-             io::JsonValue::Object{{"inserted_kg", L.inserted_kg},
-                                   {"present_kg", present},
-                                   {"discharged_kg", L.discharged_kg},
-                                   {"lost_kg", L.lost_kg},
-                                   {"lost_particles", L.lost},
-                                   {"closure_error_kg", L.inserted_kg - present - L.discharged_kg - L.lost_kg},
-                                   {"inlet_backlog_kg", backlog}}},
-            {"outlets", outlets},
-            {"walls_final", walls},
-            {"machine", machine_summary(series)},
-            {"energy_balance", energy_balance_json(series)},
-            {"health", health_json()},
-            {"estimates", estimates_summary()},
-            {"state_hash", std::string(hash)}});
-    if (backlog > 0.05 * std::max(L.inserted_kg, 1e-30))
-      std::fprintf(stderr, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n", backlog);
-    if (L.lost > 0)
-      std::fprintf(stderr, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",
-                   static_cast<long long>(L.lost), L.lost_kg);
+    Summary u;
+    u.scenario = sc_.name;
+    u.status = failure_ ? RunStatus::failed : status;
+    u.failure = failure_;
+    u.seed = sc_.seed;
+    u.threads = ctl_.threads;
+    u.kernel_path = isa::native_build() ? "native" : isa::name(sim_->isa_path());
+    u.step = s.step;
+    u.simulated_time_s = s.time_s;
+    u.time_step_s = sc_.model.dt_s;
+    u.rayleigh_time_s = b.rayleigh_time_s;
+    u.hertz_contact_time_s = b.contact_time_s;
+    u.time_step_bound_s = b.bound_s;
+    u.wall_time_s = wall_s;
+    u.steps_per_s = static_cast<double>(steps) / std::max(wall_s, 1e-9);
+    u.particle_steps_per_s = particle_steps / std::max(wall_s, 1e-9);
+    u.particles = static_cast<std::int64_t>(s.particles.size());
+    u.pair_contacts = r.pair_contacts;
+    u.wall_contacts = r.wall_contacts;
+    u.neighbour_list_builds = s.list_builds;
+    const dem::Energies e = sim_->energies();
+    u.kinetic_energy_J = e.kinetic_translational_J + e.kinetic_rotational_J;
+    MassSummary& m = u.mass;
+    m.inserted_kg = L.inserted_kg;
+    m.present_kg = sim_->particle_mass_kg();
+    m.discharged_kg = L.discharged_kg;
+    m.lost_kg = L.lost_kg;
+    m.lost_particles = L.lost;
+    m.closure_error_kg = L.inserted_kg - m.present_kg - L.discharged_kg - L.lost_kg;
+    for (double d : L.inlet_debt_kg) m.inlet_backlog_kg += d;
+    for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
+      u.outlets.push_back({sc_.model.outlets[k].name, L.outlet_kg[k], s.time_s > 0 ? L.outlet_kg[k] / s.time_s : 0.0});
+    for (std::size_t w = 0; w < sc_.model.walls.size() && w < r.wall_loads.size(); ++w)
+      u.walls_final.push_back({sc_.model.walls[w].name, r.wall_loads[w].force_N, r.wall_loads[w].torque_Nm});
+    // every window below is over the series rows in memory (after --resume: those kept and the new ones)
+    u.machine = machine_summary(table_);
+    u.energy_balance = energy_balance_summary(table_);
+    u.health = {health_.limits(), health_.peaks(), health_.speed_limit_m_s()};
+    if (u.machine) u.estimates = estimates_summary(*u.machine);
+    u.state_hash = full_hash();
+    return u;
   }
 
-  // Steady-state means of the drive's series over the steady window (time.steady_from_s),
-  // read back from series.csv (so a resumed run gives the same figures).
-  io::JsonValue machine_summary(const io::SeriesTable& t) {
-    if (!coupling_) return nullptr;
-    std::vector<std::pair<std::string, std::string>> keys = {
-        {"shaft_speed_rpm", "shaft_speed_rpm"},       {"shaft_torque_Nm", "coupling_torque_Nm"},
-        {"shaft_torque_dem_Nm", "shaft_torque_dem_Nm"}, {"motor_torque_Nm", "motor_torque_Nm"},
-        {"motor_current_A", "motor_current_A"},       {"mechanical_power_W", "mechanical_power_W"},
-        {"electrical_power_W", "electrical_power_W"}};
-    if (sc_.screw) {
-      keys.emplace_back("holdup_kg", "holdup_kg");
-      keys.emplace_back("fill_level", "fill_level");
+  // Steady-state means of the drive's series over the steady window [time.steady_from_s, end].
+  std::optional<MachineSummary> machine_summary(const io::SeriesTable& t) const {
+    if (!coupling_) return std::nullopt;
+    MachineSummary m;
+    m.screw = sc_.screw.has_value();
+    std::vector<std::pair<double*, std::string>> keys = {
+        {&m.shaft_speed_rpm, "shaft_speed_rpm"},         {&m.shaft_torque_Nm, "coupling_torque_Nm"},
+        {&m.shaft_torque_dem_Nm, "shaft_torque_dem_Nm"}, {&m.motor_torque_Nm, "motor_torque_Nm"},
+        {&m.motor_current_A, "motor_current_A"},         {&m.mechanical_power_W, "mechanical_power_W"},
+        {&m.electrical_power_W, "electrical_power_W"}};
+    if (m.screw) {
+      keys.emplace_back(&m.holdup_kg, "holdup_kg");
+      keys.emplace_back(&m.fill_level, "fill_level");
     }
     const double t0 = sc_.steady_from_s;
     std::vector<double> sum(keys.size(), 0.0);
@@ -531,18 +546,15 @@ class Runner {
       last_kg = kg;
       ++n;
     }
-    io::JsonValue::Object o{{"window_s", io::JsonValue::Array{t0, sc_.end_s}}, {"rows", static_cast<std::int64_t>(n)}};
-    steady_.clear();
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      steady_[keys[k].first] = n ? sum[k] / static_cast<double>(n) : 0.0;
-      o.emplace_back(keys[k].first, steady_[keys[k].first]);
-    }
-    steady_["mass_flow_kg_s"] = last_t > first_t ? (last_kg - first_kg) / (last_t - first_t) : 0.0;
-    o.emplace_back("mass_flow_kg_s", steady_["mass_flow_kg_s"]);
-    o.emplace_back("drive_tripped", drive_out_.tripped);
-    o.emplace_back("limiter_broken", train_->limiter_broken());
-    o.emplace_back("transient", transient_json(transient_metrics(t, transient_inputs(t0))));
-    return o;
+    m.window_start_s = t0;
+    m.window_end_s = sc_.end_s;
+    m.rows = n;
+    for (std::size_t k = 0; k < keys.size(); ++k) *keys[k].first = n ? sum[k] / static_cast<double>(n) : 0.0;
+    m.mass_flow_kg_s = last_t > first_t ? (last_kg - first_kg) / (last_t - first_t) : 0.0;
+    m.drive_tripped = drive_out_.tripped;
+    m.limiter_broken = train_->limiter_broken();
+    m.transient = transient_metrics(t, transient_inputs(t0));
+    return m;
   }
 
   // Energy balance from the first series row (the start) to now, each term the
@@ -551,7 +563,7 @@ class Runner {
   // moving walls + energy of inserted particles; out = every sink.
   // `start` gives a column's value in the first row.
   struct Balance {
-    io::JsonValue::Object in, out;
+    std::vector<EnergyTerm> in, out;
     double in_J = 0, out_J = 0;
     double residual_J = 0;  // in - out
     double gross_J = 0;     // the sum of the terms' magnitudes: the energy exchanged
@@ -561,7 +573,7 @@ class Runner {
     const dem::EnergyLedger& E = sim_->state().energy;
     Balance b;
     auto term = [&b](bool in, const std::string& key, double v) {
-      (in ? b.in : b.out).emplace_back(key, v);
+      (in ? b.in : b.out).push_back({key, v});
       (in ? b.in_J : b.out_J) += v;
       b.gross_J += std::fabs(v);
     };
@@ -603,49 +615,30 @@ class Runner {
     b.residual_J = b.in_J - b.out_J;
     return b;
   }
-  io::JsonValue energy_balance_json(const io::SeriesTable& t) const {
-    if (t.rows.empty()) return nullptr;
+  std::optional<EnergyBalanceSummary> energy_balance_summary(const io::SeriesTable& t) const {
+    if (t.rows.empty()) return std::nullopt;
+    EnergyBalanceSummary u;
     // without the tally (output.energy_balance: false, the default) the contact
     // dissipation is not known, so no balance is claimed
-    if (!sc_.model.energy_tally)
-      return io::JsonValue::Object{{"tallied", false},
-                                   {"note", "the contact dissipation is not tallied; set output.energy_balance: true "
-                                            "(or --set output.energy_balance=true) for the energy balance"}};
+    if (!sc_.model.energy_tally) return u;
     auto start = [&](const std::string& name) {
       const std::size_t i = t.column(name);
       return i < t.rows.front().size() ? t.rows.front()[i] : 0.0;
     };
     Balance b = energy_balance(start);
     const double scale = std::max(std::fabs(b.in_J), std::fabs(b.out_J));
-    return io::JsonValue::Object{{"tallied", true},
-                                 {"window_s", io::JsonValue::Array{start("time_s"), sim_->state().time_s}},
-                                 {"in_J", std::move(b.in)},
-                                 {"out_J", std::move(b.out)},
-                                 {"total_in_J", b.in_J},
-                                 {"total_out_J", b.out_J},
-                                 {"residual_J", b.residual_J},
-                                 {"relative_residual", scale > 0 ? b.residual_J / scale : 0.0},
-                                 {"exchanged_J", b.gross_J},
-                                 {"residual_of_exchanged", b.gross_J > 0 ? b.residual_J / b.gross_J : 0.0}};
-  }
-
-  io::JsonValue also_json() const {
-    io::JsonValue::Array a;
-    for (const std::string& c : failure_->also) a.emplace_back(c);
-    return a;
-  }
-
-  // The health checks' limits and the peaks seen (summary.json "health").
-  io::JsonValue health_json() const {
-    const HealthLimits& l = health_.limits();
-    const HealthPeaks& p = health_.peaks();
-    const double v = health_.speed_limit_m_s();
-    return io::JsonValue::Object{
-        {"max_overlap_ratio", io::JsonValue::Object{{"peak", p.max_overlap_ratio}, {"limit", l.max_overlap_ratio}}},
-        {"lost_fraction", io::JsonValue::Object{{"peak", p.lost_fraction}, {"limit", l.max_lost_fraction}}},
-        {"energy_residual", io::JsonValue::Object{{"peak", p.energy_residual}, {"limit", l.max_energy_residual}}},
-        {"speed_ratio", io::JsonValue::Object{{"peak", p.speed_ratio}, {"limit", l.max_speed_ratio}}},
-        {"speed_limit_m_s", std::isfinite(v) ? io::JsonValue(v) : io::JsonValue(nullptr)}};
+    u.tallied = true;
+    u.window_start_s = start("time_s");
+    u.window_end_s = sim_->state().time_s;
+    u.in = std::move(b.in);
+    u.out = std::move(b.out);
+    u.total_in_J = b.in_J;
+    u.total_out_J = b.out_J;
+    u.residual_J = b.residual_J;
+    u.relative_residual = scale > 0 ? b.residual_J / scale : 0.0;
+    u.exchanged_J = b.gross_J;
+    u.residual_of_exchanged = b.gross_J > 0 ? b.residual_J / b.gross_J : 0.0;
+    return u;
   }
 
   // What the transient metrics need beyond the series: drive start, trip and limiter latches.
@@ -669,35 +662,23 @@ class Runner {
 
   // The CEMA 350 and ISO 7119 hand calculations for this screw and material,
   // at the measured steady fill level and speed and at the CEMA loading class,
-  // beside the simulated figures (needs machine_summary(series) first).
-  io::JsonValue estimates_summary() const {
-    if (!sc_.screw || steady_.empty()) return nullptr;
-    const ScrewGeometry& g = sc_.screw->geometry;
-    const BulkMaterial& b = sc_.estimates;
-    const double rpm = steady_.at("shaft_speed_rpm"), w = rpm * 2 * std::numbers::pi / 60;
-    const double cls = cema_loading_fraction(b.loading_class);
-    return io::JsonValue::Object{
-        {"geometry", geometry_json(g)},
-        {"geometry_source", sc_.screw->source},
-        {"inputs", io::JsonValue::Object{{"bulk_density_kg_m3", b.bulk_density_kg_m3},
-                                         {"loading_class", b.loading_class},
-                                         {"material_factor", b.material_factor},
-                                         {"progress_resistance", b.progress_resistance},
-                                         {"hanger_bearing_factor", b.hanger_bearing_factor},
-                                         {"flight_factor", b.flight_factor},
-                                         {"paddle_factor", b.paddle_factor},
-                                         {"overload_factor", b.overload_factor},
-                                         {"drive_efficiency", b.drive_efficiency}}},
-        {"simulated", io::JsonValue::Object{{"speed_rpm", rpm},
-                                            {"fill_level", steady_.at("fill_level")},
-                                            {"holdup_kg", steady_.at("holdup_kg")},
-                                            {"mass_flow_kg_s", steady_.at("mass_flow_kg_s")},
-                                            // the particles' torque on the screw, reversed, times its speed
-                                            {"material_power_W", -steady_.at("shaft_torque_dem_Nm") * w},
-                                            {"shaft_power_W", steady_.at("shaft_torque_Nm") * w},
-                                            {"mechanical_power_W", steady_.at("mechanical_power_W")}}},
-        {"at_measured_fill", estimates_json(screw_estimates(g, b, rpm, steady_.at("fill_level")))},
-        {"at_loading_class", estimates_json(screw_estimates(g, b, rpm, cls))}};
+  // beside the simulated figures.
+  std::optional<EstimatesSummary> estimates_summary(const MachineSummary& m) const {
+    if (!sc_.screw) return std::nullopt;
+    EstimatesSummary e;
+    e.geometry = sc_.screw->geometry;
+    e.geometry_source = sc_.screw->source;
+    e.inputs = sc_.estimates;
+    e.speed_rpm = m.shaft_speed_rpm;
+    e.fill_level = m.fill_level;
+    e.holdup_kg = m.holdup_kg;
+    e.mass_flow_kg_s = m.mass_flow_kg_s;
+    e.material_power_W = m.material_power_W();
+    e.shaft_power_W = m.shaft_power_W();
+    e.mechanical_power_W = m.mechanical_power_W;
+    e.at_measured_fill = screw_estimates(e.geometry, e.inputs, e.speed_rpm, e.fill_level);
+    e.at_loading_class = screw_estimates(e.geometry, e.inputs, e.speed_rpm, cema_loading_fraction(e.inputs.loading_class));
+    return e;
   }
 
   void make_machine() {
@@ -725,8 +706,8 @@ class Runner {
   }
 
   const Scenario& sc_;
-  RunOptions opt_;
-  fs::path dir_;
+  RunControl ctl_;
+  fs::path dir_;  // the output folder; empty: in memory only
   std::unique_ptr<dem::Simulation> sim_;
   std::optional<io::RunOutput> out_;
   std::optional<machine::ShaftTrain> train_;
@@ -764,7 +745,7 @@ class Runner {
   std::vector<LoadCell> load_cells_;   // per outlet
   std::vector<SeriesColumn> cols_;
   RowContext row_;
-  std::map<std::string, double> steady_;   // window means of machine_summary()
+  io::SeriesTable table_;                  // every row of the run (after --resume: the kept ones too)
   std::vector<std::string> col_names_;     // the names of cols_, and each one's index
   std::map<std::string, std::size_t> col_index_;
   std::vector<double> first_row_;          // the run's first row: the start of the health check's energy balance
@@ -790,31 +771,163 @@ std::string shipped_file(const std::string& rel) {
   return rel;
 }
 
-int run_scenario(const Scenario& sc, const RunOptions& opt) {
-  Runner r(sc, opt, opt.out_dir);
-  return r.start();
-}
+namespace {
 
-int resume_run(const std::string& dir, RunOptions opt) {
-  const fs::path d(dir);
+// The saved run folder of a checkpoint: its scenario and thread count.
+void need_run_folder(const fs::path& d) {
   for (const char* f : {"scenario.yaml", "source_path.txt", "checkpoint.bin", "checkpoint.json"})
     if (!fs::exists(d / f))
-      throw ScenarioError(dir + ": cannot resume: " + f + " is missing; expected the output folder of an earlier augur run");
+      throw ScenarioError(d.string() + ": cannot resume: " + f +
+                          " is missing; expected the output folder of an earlier augur run");
+}
+int saved_threads(const fs::path& d) {
+  try {
+    return std::max(1, YAML::LoadFile((d / "checkpoint.json").string())["threads"].as<int>());
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError((d / "checkpoint.json").string() + ": unreadable (" + e.what() + "); start the run again");
+  }
+}
+bool same_folder(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::equivalent(a, b, ec);
+}
+
+Result run_in_process(const Scenario& sc, RunControl ctl, const std::string& from) {
+  if (from.empty()) {
+    if (ctl.threads <= 0) ctl.threads = 1;
+    return Runner(sc, ctl).start();
+  }
+  const int saved = saved_threads(from);
+  if (ctl.threads <= 0) ctl.threads = saved;
+  if (!ctl.out_dir.empty() && same_folder(ctl.out_dir, from)) {
+    if (ctl.threads != saved)
+      say(ctl.log, "augur: note: resuming with %d threads, the run used %d; results stay valid but are not bitwise "
+                   "identical to an uninterrupted run\n", ctl.threads, saved);
+    return Runner(sc, ctl).resume();
+  }
+  return Runner(sc, ctl).start_from(from);
+}
+
+}  // namespace
+
+// --- the case ---------------------------------------------------------------------
+
+Case Case::load(const std::string& path, std::vector<std::string> overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot read the scenario file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), path, std::move(overrides));
+}
+
+Case Case::parse(std::string text, std::string path, std::vector<std::string> overrides) {
+  Case c;
+  c.sc_ = std::make_shared<const Scenario>(parse_scenario(text, path, overrides));
+  c.text_ = std::move(text);
+  c.path_ = std::move(path);
+  c.overrides_ = std::move(overrides);
+  return c;
+}
+
+Case Case::from_checkpoint(const std::string& dir) {
+  const fs::path d(dir);
+  need_run_folder(d);
   std::ifstream t(d / "scenario.yaml"), p(d / "source_path.txt");
   std::stringstream text;
   text << t.rdbuf();
   std::string source;
   std::getline(p, source);
-  const Scenario sc = parse_scenario(text.str(), source);
-  const YAML::Node meta = YAML::LoadFile((d / "checkpoint.json").string());
-  const int saved = meta["threads"].as<int>();
-  if (opt.threads <= 0) opt.threads = saved;
-  if (opt.threads != saved)
-    std::fprintf(stderr, "augur: note: resuming with %d threads, the run used %d; results stay valid but are not bitwise "
-                 "identical to an uninterrupted run\n", opt.threads, saved);
+  Case c = parse(text.str(), source);
+  c.checkpoint_dir_ = dir;
+  return c;
+}
+
+void Case::set(const std::string& key, const std::string& value) {
+  std::vector<std::string> o = overrides_;
+  // a key set again replaces its earlier value
+  std::erase_if(o, [&](const std::string& kv) { return kv.rfind(key + "=", 0) == 0; });
+  o.push_back(key + "=" + value);
+  sc_ = std::make_shared<const Scenario>(parse_scenario(text_, path_, o));
+  overrides_ = std::move(o);
+}
+
+const ScenarioParam& Case::param(const std::string& key) const {
+  for (const ScenarioParam& p : sc_->params)
+    if (p.path == key) return p;
+  throw ScenarioError(key + ": no such parameter in " + path_ + " (augur params " + path_ + " lists them)");
+}
+
+int Result::exit_code() const {
+  switch (summary.status) {
+    case RunStatus::completed: return kExitOk;
+    case RunStatus::failed: return kExitFailed;
+    case RunStatus::interrupted: return kExitInterrupted;
+  }
+  return kExitFailed;
+}
+
+Result run(const Case& c, const RunControl& control) { return run_in_process(c.scenario(), control, c.checkpoint_dir()); }
+
+// --- the command-line shell: signals and the progress line --------------------------
+
+namespace {
+
+// --- interruption -------------------------------------------------------------
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+struct SignalGuard {
+  struct sigaction old_int {}, old_term {};
+  SignalGuard() {
+    g_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+RunControl cli_control(const RunOptions& opt) {
+  RunControl ctl;
+  ctl.out_dir = opt.out_dir;
+  ctl.threads = opt.threads;
+  ctl.interrupt_after_steps = opt.interrupt_after_steps;
+  ctl.checkpoint_interval_s = opt.checkpoint_interval_s;
+  ctl.stop = [] { return g_signal.load() != 0; };
+  if (opt.progress) {
+    const bool tty = isatty(STDERR_FILENO);
+    ctl.progress_interval_s = tty ? 1.0 : 10.0;
+    ctl.on_progress = [tty](const Progress& p) {
+      std::fprintf(stderr, "%st = %.4g / %.4g s  step %lld/%lld  %.3g steps/s  %.3g particle-steps/s  N = %zu  ETA %s%s%s",
+                   tty ? "\r" : "", p.time_s, p.end_s, static_cast<long long>(p.step), static_cast<long long>(p.total_steps),
+                   p.steps_per_s, p.particle_steps_per_s, p.particles, clock_text(p.eta_s).c_str(), tty ? "   " : "\n",
+                   tty && p.last ? "\n" : "");
+      std::fflush(stderr);
+    };
+  }
+  return ctl;
+}
+
+}  // namespace
+
+Result run_cli(const Scenario& sc, const RunOptions& opt) {
+  SignalGuard guard;
+  return run_in_process(sc, cli_control(opt), "");
+}
+
+int run_scenario(const Scenario& sc, const RunOptions& opt) { return run_cli(sc, opt).exit_code(); }
+
+int resume_run(const std::string& dir, RunOptions opt) {
+  need_run_folder(dir);
+  const Case c = Case::from_checkpoint(dir);
   opt.out_dir = dir;
-  Runner r(sc, opt, d);
-  return r.resume();
+  SignalGuard guard;
+  return run(c, cli_control(opt)).exit_code();
 }
 
 }  // namespace augur::app

@@ -1,5 +1,5 @@
-// Running a scenario: fills, the time loop with output, progress, and
-// interruption (SIGINT / SIGTERM finish the step, checkpoint, close files).
+// Running a scenario from the command line: run() of app/case.hpp with the
+// progress line and interruption (SIGINT / SIGTERM finish the step, checkpoint, close files).
 //
 // Files in the output folder (docs/output_schema.md):
 //   scenario.yaml   the scenario as run (after --set overrides)
@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string>
 
+#include "app/case.hpp"
 #include "app/scenario.hpp"
 
 namespace augur::app {
@@ -39,7 +40,10 @@ std::string shipped_file(const std::string& rel);
 // h:mm:ss of a duration in seconds ("--:--" when not finite or negative): progress lines and ETAs
 std::string clock_text(double s);
 
-int run_scenario(const Scenario& sc, const RunOptions& opt);
+// The command-line shell over run() (app/case.hpp): SIGINT / SIGTERM stop the run with a
+// checkpoint, and the progress line goes to stderr.
+Result run_cli(const Scenario& sc, const RunOptions& opt);
+int run_scenario(const Scenario& sc, const RunOptions& opt);  // run_cli(...).exit_code()
 // Continues the run in dir from its checkpoint (threads default to the saved count when opt.threads <= 0).
 int resume_run(const std::string& dir, RunOptions opt);
 

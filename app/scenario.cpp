@@ -35,7 +35,33 @@ constexpr double kDefaultSolidFraction = 0.6;   // bulk density / density when n
 struct Source {
   std::string file;
   std::set<std::string> overridden;  // key paths given with --set
+  mutable std::vector<ScenarioParam> params;  // every scalar read (Scenario::params)
 };
+
+std::string number_text(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.12g", x);
+  return b;
+}
+
+// The SI unit a key's suffix names (the suffixes of docs/scenario_format.md), longest first.
+std::string unit_of(const std::string& key) {
+  static const std::pair<const char*, const char*> kSuffix[] = {
+      {"_Nm_s_rad", "N m s/rad"}, {"_Nm_rad", "N m/rad"}, {"_kg_m3", "kg/m^3"}, {"_kg_m2", "kg m^2"}, {"_kg_s", "kg/s"},
+      {"_rad_s", "rad/s"},        {"_m_s2", "m/s^2"},     {"_m_s", "m/s"},      {"_A2s", "A^2 s"},    {"_J_m2", "J/m^2"},
+      {"_N_m", "N/m"},            {"_Nm", "N m"},         {"_rpm", "rev/min"},  {"_deg", "deg"},     {"_rad", "rad"},
+      {"_kW", "kW"},              {"_Pa", "Pa"},          {"_ohm", "ohm"},      {"_Hz", "Hz"},       {"_kg", "kg"},
+      {"_W", "W"},                {"_J", "J"},            {"_A", "A"},          {"_V", "V"},         {"_H", "H"},
+      {"_K", "K"},                {"_N", "N"},            {"_m", "m"},          {"_s", "s"}};
+  const std::string leaf = key.substr(key.find_last_of('.') == std::string::npos ? 0 : key.find_last_of('.') + 1);
+  for (const auto& [suffix, unit] : kSuffix) {
+    const std::string x = suffix;
+    if (leaf.size() > x.size() && leaf.compare(leaf.size() - x.size(), x.size(), x) == 0) return unit;
+  }
+  for (const char* ratio : {"ratio", "friction", "restitution", "fraction", "efficiency", "factor", "level", "margin"})
+    if (leaf.find(ratio) != std::string::npos) return "1";
+  return "";
+}
 
 std::string show(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "(nothing)";
@@ -79,44 +105,44 @@ class Obj {
     return line >= 0 ? src_.file + ":" + std::to_string(line + 1) : src_.file;
   }
 
-  // --- scalars ---------------------------------------------------------------
+  // --- scalars (each noted in Scenario::params) ---------------------------------
   double num(const std::string& k, const std::string& expected, const std::function<bool(double)>& ok) {
     if (!has(k)) fail(k, "a number (required): " + expected);
-    return num_value(k, expected, ok);
+    return note(k, num_value(k, expected, ok), expected);
   }
   double num(const std::string& k, double dflt, const std::string& expected, const std::function<bool(double)>& ok) {
-    return has(k) ? num_value(k, expected, ok) : dflt;
+    return note(k, has(k) ? num_value(k, expected, ok) : dflt, expected);
   }
   std::int64_t integer(const std::string& k, std::int64_t dflt, std::int64_t lo, std::int64_t hi) {
-    if (!has(k)) return dflt;
+    if (!has(k)) {
+      note_text(k, std::to_string(dflt), "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      return dflt;
+    }
     const YAML::Node v = node(k);
     long long x = 0;
     const std::string expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (!v.IsScalar() || !YAML::convert<long long>::decode(v, x) || x < lo || x > hi) fail(k, expected);
+    note_text(k, std::to_string(x), expected);
     return x;
   }
   bool boolean(const std::string& k, bool dflt) {
-    if (!has(k)) return dflt;
-    bool b = false;
-    if (!node(k).IsScalar() || !YAML::convert<bool>::decode(node(k), b)) fail(k, "true or false");
+    bool b = dflt;
+    if (has(k) && (!node(k).IsScalar() || !YAML::convert<bool>::decode(node(k), b))) fail(k, "true or false");
+    note_text(k, b ? "true" : "false", "true or false");
     return b;
   }
   std::string str(const std::string& k, const std::string& dflt, bool required = false) {
-    if (!has(k)) {
-      if (required) fail(k, "a string (required)");
-      return dflt;
-    }
-    if (!node(k).IsScalar()) fail(k, "a string");
-    return node(k).Scalar();
+    return note_text(k, text(k, dflt, required), "a string");
   }
   std::string choice(const std::string& k, const std::string& dflt, const std::vector<std::string>& options) {
-    const std::string s = str(k, dflt);
+    const std::string s = text(k, dflt, false);
     if (std::find(options.begin(), options.end(), s) == options.end()) fail(k, "one of " + join(options));
-    return s;
+    return note_text(k, s, "one of " + join(options));
   }
   Vec3 vec3(const std::string& k, const Vec3& dflt, bool required = false) {
     if (!has(k)) {
       if (required) fail(k, "a list of three numbers [x, y, z] (required)");
+      note_vec3(k, dflt);
       return dflt;
     }
     const YAML::Node v = node(k);
@@ -128,6 +154,7 @@ class Obj {
         fail_at(v[d], key_path(k) + "[" + std::to_string(d) + "]", show(v[d]), "a finite number");
       out[d] = x;
     }
+    note_vec3(k, out);
     return out;
   }
   Vec3 direction(const std::string& k, const Vec3& dflt, bool required = false) {
@@ -186,6 +213,31 @@ class Obj {
   }
 
  private:
+  // a scalar's text without noting it (str and choice note it)
+  std::string text(const std::string& k, const std::string& dflt, bool required) {
+    if (!has(k)) {
+      if (required) fail(k, "a string (required)");
+      return dflt;
+    }
+    if (!node(k).IsScalar()) fail(k, "a string");
+    return node(k).Scalar();
+  }
+  // the value read at k, for Scenario::params (the first reading of a key path counts)
+  const std::string& note_text(const std::string& k, const std::string& value, const std::string& expected) {
+    const std::string path = key_path(k);
+    const YAML::Node v = n_[k];
+    const bool given = v.IsDefined() && !v.IsNull();
+    const bool overridden = location(v, path).rfind("--set ", 0) == 0;
+    src_.params.push_back({path, value, unit_of(path), expected, given, given && !overridden ? v.Mark().line + 1 : 0});
+    return value;
+  }
+  double note(const std::string& k, double x, const std::string& expected) {
+    note_text(k, number_text(x), expected);
+    return x;
+  }
+  void note_vec3(const std::string& k, const Vec3& v) {
+    note_text(k, "[" + number_text(v.x) + ", " + number_text(v.y) + ", " + number_text(v.z) + "]", "a list of three numbers [x, y, z]");
+  }
   double num_value(const std::string& k, const std::string& expected, const std::function<bool(double)>& ok) {
     const YAML::Node v = node(k);
     double x = 0;
@@ -1063,7 +1115,7 @@ void read_screw(Obj& root, Scenario& sc, const std::vector<MeshOrigin>& meshes) 
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
-  Source src{path, {}};
+  Source src{path, {}, {}};
   check_nesting(text, path);
   if (auto e = strict_yaml_error(text, path)) throw ScenarioError(*e);
   YAML::Node doc;
@@ -1336,6 +1388,10 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     h.finish();
   }
   root.finish();
+  // Scenario::params: the first reading of each key path
+  std::set<std::string> seen;
+  for (ScenarioParam& p : src.params)
+    if (seen.insert(p.path).second) sc.params.push_back(std::move(p));
   return sc;
 }
 

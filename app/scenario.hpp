@@ -61,6 +61,17 @@ struct ScrewSpec {
   std::string source;        // "params" (type: screw) or "inspection" (a mesh file)
 };
 
+// One scalar parameter as the loader read it: every value a scenario can set, given or
+// default (augur params, Case::param, Python's Case.params()).
+struct ScenarioParam {
+  std::string path;      // the key path, as for --set: "materials[0].friction", "machine.drive.rpm"
+  std::string value;     // as read; the default when not given (vectors as [x, y, z])
+  std::string unit;      // SI unit from the key's suffix ("m", "kg/m^3", "N m"; "1" for a ratio; "" when the key has none)
+  std::string expected;  // what the loader accepts, in its own words (bounds, choices)
+  bool given = false;    // in the file or an override (false: the default)
+  int line = 0;          // line in the file (0: default or override)
+};
+
 struct Scenario {
   std::string path;        // file as given (messages)
   std::string text;        // the YAML text after --set overrides (stored in the output)
@@ -80,6 +91,7 @@ struct Scenario {
   std::optional<ScrewSpec> screw;          // with a machine turning a screw
   BulkMaterial estimates;                  // the estimates: section (with a screw)
   HealthLimits health;                     // the health: section: when a run has gone wrong
+  std::vector<ScenarioParam> params;       // every scalar the loader read, in reading order
 };
 
 // Reads and validates a scenario.  `overrides` are "key.path=value" strings

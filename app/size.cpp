@@ -299,19 +299,13 @@ struct RunResult {
 RunResult run_case(const std::string& text, const std::string& path, const std::string& dir, RunOptions opt) {
   const Scenario sc = parse_scenario(text, path);
   opt.out_dir = dir;
+  const Result res = run_cli(sc, opt);
   RunResult r;
-  r.status = run_scenario(sc, opt);
+  r.status = res.exit_code();
   if (r.status != kExitOk) return r;
-  r.series = io::read_series_csv(fs::path(dir) / "series.csv");
-  const YAML::Node s = YAML::LoadFile((fs::path(dir) / "summary.json").string());
-  const YAML::Node t = s["machine"]["transient"];
-  auto num = [&](const char* k) { return t[k].IsNull() ? std::numeric_limits<double>::quiet_NaN() : t[k].as<double>(); };
-  r.transient.breakaway_torque_Nm = num("breakaway_torque_Nm");
-  r.transient.time_to_95pct_speed_s = num("time_to_95pct_speed_s");
-  r.transient.peak_current_A = num("peak_current_A");
-  r.transient.peak_motor_torque_Nm = num("peak_motor_torque_Nm");
-  r.transient.peak_shaft_torque_Nm = num("peak_shaft_torque_Nm");
-  r.transient.reference_speed_rpm = num("reference_speed_rpm");
+  r.series = res.series.table();
+  if (!res.summary.machine) throw ScenarioError(path + ": augur size needs a scenario with a machine: section (a driven shaft)");
+  r.transient = res.summary.machine->transient;
   return r;
 }
 

@@ -1,8 +1,6 @@
 #include "app/sweep.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -17,8 +15,11 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <mutex>
+#include <optional>
 #include <thread>
 
+#include "app/case.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "io/run_output.hpp"
@@ -31,10 +32,10 @@ namespace fs = std::filesystem;
 const char* kSweepHelp = R"(usage: augur sweep SCENARIO.yaml --vary KEY=a:b:step [--vary KEY2=v1,v2,...]
                    [--out DIR] [--jobs N] [--set key=value ...] [--reuse] [--no-plots]
 
-Runs the cartesian product of the --vary values, each case as
+Runs the cartesian product of the --vary values in this process, each case as
   augur run SCENARIO --set KEY=VALUE ... --threads 1 --quiet --out DIR/case_NNN
-with N cases at a time (default: all cores), then writes DIR/sweep.csv and DIR/sweep.json
-(the varied values and each case's summary.json figures: shaft speed, torque, powers, mass
+would (its messages in DIR/case_NNN/log.txt), N cases at a time (default: all cores),
+then writes DIR/sweep.csv and DIR/sweep.json (the varied values and each case's figures: shaft speed, torque, powers, mass
 flow, status) and DIR/mass_flow_vs_speed.png, DIR/power_vs_speed.png
 (scripts/plot_sweep.py with /usr/bin/python3).
 
@@ -98,7 +99,6 @@ struct SweepSignals {
     struct sigaction sa {};
     sa.sa_handler = on_sweep_signal;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR so the children are told at once
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
   }
@@ -108,16 +108,17 @@ struct SweepSignals {
   }
 };
 
-struct Case {
+struct SweepCase {
   std::vector<std::string> values;  // one per axis
   fs::path dir;
   int exit_code = -1;               // -1: not run
   double wall_s = 0;
+  std::optional<Summary> summary;   // of a case run in this invocation
 };
 
 // What a case runs: the scenario and its overrides, one a line (DIR/case_NNN/sweep_case.txt).
 std::string case_identity(const std::string& scenario, const std::vector<std::string>& sets,
-                          const std::vector<SweepAxis>& axes, const Case& c) {
+                          const std::vector<SweepAxis>& axes, const SweepCase& c) {
   std::string id = scenario + "\n";
   for (const std::string& s : sets) id += s + "\n";
   for (std::size_t a = 0; a < axes.size(); ++a) id += axes[a].resolved + "=" + c.values[a] + "\n";
@@ -125,7 +126,7 @@ std::string case_identity(const std::string& scenario, const std::vector<std::st
 }
 
 // --reuse: the case ran to the end before with the same overrides.
-bool finished_before(const std::string& id, const Case& c) {
+bool finished_before(const std::string& id, const SweepCase& c) {
   std::ifstream f(c.dir / "sweep_case.txt");
   std::stringstream old;
   old << f.rdbuf();
@@ -138,40 +139,31 @@ bool finished_before(const std::string& id, const Case& c) {
   }
 }
 
-// Starts one case: augur run ... with stdout and stderr to DIR/log.txt.
-pid_t start_case(const std::string& exe, const std::string& scenario, const std::vector<std::string>& sets,
-                 const std::vector<SweepAxis>& axes, const Case& c) {
-  fs::create_directories(c.dir);
-  std::ofstream(c.dir / "sweep_case.txt") << case_identity(scenario, sets, axes, c);
-  std::vector<std::string> argv = {exe, "run", scenario, "--out", c.dir.string(), "--threads", "1", "--quiet"};
-  for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
-  for (std::size_t a = 0; a < axes.size(); ++a) argv.insert(argv.end(), {"--set", axes[a].resolved + "=" + c.values[a]});
-  const std::string log = (c.dir / "log.txt").string();
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("sweep: fork failed");
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-      ::close(fd);
-    }
-    std::vector<char*> cargv;
-    for (std::string& s : argv) cargv.push_back(s.data());
-    cargv.push_back(nullptr);
-    ::execv(exe.c_str(), cargv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-// The figures of one case from its summary.json (machine steady means, mass, status).
+// The figures of one case (machine steady means, mass, status).
 const std::vector<std::string> kFigures = {"shaft_speed_rpm",    "shaft_torque_Nm",    "shaft_torque_dem_Nm",
                                            "shaft_power_W",      "material_power_W",   "motor_torque_Nm",
                                            "motor_current_A",    "mechanical_power_W", "electrical_power_W",
                                            "mass_flow_kg_s",     "holdup_kg",          "particles",
                                            "lost_kg",            "wall_time_s"};
 
+std::map<std::string, double> figures_of(const Summary& s) {
+  std::map<std::string, double> f;
+  if (const auto& m = s.machine) {
+    f = {{"shaft_speed_rpm", m->shaft_speed_rpm},   {"shaft_torque_Nm", m->shaft_torque_Nm},
+         {"shaft_torque_dem_Nm", m->shaft_torque_dem_Nm}, {"motor_torque_Nm", m->motor_torque_Nm},
+         {"motor_current_A", m->motor_current_A},   {"mechanical_power_W", m->mechanical_power_W},
+         {"electrical_power_W", m->electrical_power_W}, {"mass_flow_kg_s", m->mass_flow_kg_s},
+         // power into the screw shaft (coupling torque) and into the material: mean torque x mean speed
+         {"shaft_power_W", m->shaft_power_W()},     {"material_power_W", m->material_power_W()}};
+    if (m->screw) f["holdup_kg"] = m->holdup_kg;
+  }
+  f["particles"] = static_cast<double>(s.particles);
+  f["lost_kg"] = s.mass.lost_kg;
+  f["wall_time_s"] = s.wall_time_s;
+  return f;
+}
+
+// A case kept with --reuse ran in an earlier invocation: its figures are in its summary.json.
 std::map<std::string, double> read_figures(const fs::path& summary, std::string& status, bool& tripped) {
   std::map<std::string, double> f;
   const YAML::Node s = YAML::LoadFile(summary.string());  // JSON is YAML
@@ -183,8 +175,6 @@ std::map<std::string, double> read_figures(const fs::path& summary, std::string&
   for (const char* k : {"shaft_speed_rpm", "shaft_torque_Nm", "shaft_torque_dem_Nm", "motor_torque_Nm", "motor_current_A",
                         "mechanical_power_W", "electrical_power_W", "mass_flow_kg_s", "holdup_kg"})
     take(m, k, k);
-  // power into the screw shaft (coupling torque) and into the material (the particles' torque
-  // on the shaft, negative when it resists): mean torque x mean speed
   const double w = f.count("shaft_speed_rpm") ? f["shaft_speed_rpm"] * 2 * std::numbers::pi / 60 : 0;
   if (f.count("shaft_torque_Nm")) f["shaft_power_W"] = f["shaft_torque_Nm"] * w;
   if (f.count("shaft_torque_dem_Nm")) f["material_power_W"] = -f["shaft_torque_dem_Nm"] * w;
@@ -197,7 +187,7 @@ std::map<std::string, double> read_figures(const fs::path& summary, std::string&
 
 // sweep.csv and sweep.json: one row per case that ran.
 void write_table(const fs::path& out, const std::string& scenario, const std::vector<std::string>& sets,
-                 const std::vector<SweepAxis>& axes, const std::vector<Case>& cases) {
+                 const std::vector<SweepAxis>& axes, const std::vector<SweepCase>& cases) {
   std::ofstream csv(out / "sweep.csv");
   csv << "case";
   for (const SweepAxis& a : axes) csv << "," << a.key;
@@ -205,12 +195,16 @@ void write_table(const fs::path& out, const std::string& scenario, const std::ve
   for (const std::string& k : kFigures) csv << "," << k;
   csv << "\n";
   io::JsonValue::Array rows;
-  for (const Case& c : cases) {
+  for (const SweepCase& c : cases) {
     if (c.exit_code < 0) continue;  // not run (interrupted sweep): an old summary there is not this case's
     std::string status = c.exit_code == 0 ? "completed" : "failed";
     bool tripped = false;
     std::map<std::string, double> f;
-    if (fs::exists(c.dir / "summary.json")) {
+    if (c.summary) {
+      status = name(c.summary->status);
+      tripped = c.summary->machine && c.summary->machine->drive_tripped;
+      f = figures_of(*c.summary);
+    } else if (fs::exists(c.dir / "summary.json")) {
       try {
         f = read_figures(c.dir / "summary.json", status, tripped);
       } catch (const std::exception&) {
@@ -335,7 +329,7 @@ std::string resolve_sweep_key(const std::string& scenario_text, const std::strin
   bad(arg, "unknown alias '" + key + "'; the aliases are screw.rpm and screw.pitch_m (or give a scenario key)");
 }
 
-int sweep_command(const std::vector<std::string>& a, const std::string& exe) {
+int sweep_command(const std::vector<std::string>& a) {
   std::string scenario, out;
   std::vector<std::string> sets, vary;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -397,7 +391,7 @@ int sweep_command(const std::vector<std::string>& a, const std::string& exe) {
   for (const SweepAxis& ax : axes) total *= ax.values.size();
   if (total > 100000) bad("--vary", std::to_string(total) + " cases; at most 100000");
   std::string name;
-  std::vector<Case> cases(total);
+  std::vector<SweepCase> cases(total);
   for (std::size_t k = 0; k < total; ++k) {
     std::size_t rest = k;
     cases[k].values.resize(axes.size());
@@ -428,58 +422,79 @@ int sweep_command(const std::vector<std::string>& a, const std::string& exe) {
   }
   std::fprintf(stderr, "augur sweep: %zu cases of %s, %d at a time -> %s\n", total, scenario.c_str(), jobs, dir.c_str());
 
-  // the pool: start cases while slots are free, collect them as they end
+  // the pool: `jobs` threads in this process, each running one case at a time with one thread
   SweepSignals guard;
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
+  std::mutex mu;  // next, done, ran and the progress lines
   std::size_t next = 0, done = 0, ran = 0;  // ran: finished in this invocation (the ETA's rate)
   bool told = false;
-  while (next < total || !running.empty()) {
-    if (g_stop.load() && !told) {
-      for (const auto& r : running) ::kill(r.first, SIGTERM);  // each writes its checkpoint
-      told = true;
-      std::fprintf(stderr, "augur sweep: interrupted; waiting for %zu running case(s) to checkpoint\n", running.size());
-    }
-    while (!g_stop.load() && next < total && running.size() < static_cast<std::size_t>(jobs)) {
-      Case& c = cases[next++];
-      if (reuse && finished_before(case_identity(scenario, sets, axes, c), c)) {
-        c.exit_code = kExitOk;
-        ++done;
-        std::fprintf(stderr, "augur sweep: %zu/%zu %s: kept (--reuse)\n", done, total, c.dir.filename().c_str());
-        continue;
+  auto stopping = [] { return g_stop.load() != 0; };
+  auto worker = [&] {
+    for (;;) {
+      SweepCase* c = nullptr;
+      {
+        std::lock_guard lock(mu);
+        if (stopping() || next >= total) return;
+        c = &cases[next++];
+        if (reuse && finished_before(case_identity(scenario, sets, axes, *c), *c)) {
+          c->exit_code = kExitOk;
+          ++done;
+          std::fprintf(stderr, "augur sweep: %zu/%zu %s: kept (--reuse)\n", done, total, c->dir.filename().c_str());
+          continue;
+        }
       }
-      running[start_case(exe, scenario, sets, axes, c)] = {static_cast<std::size_t>(&c - cases.data()), clock::now()};
+      fs::create_directories(c->dir);
+      std::ofstream(c->dir / "sweep_case.txt") << case_identity(scenario, sets, axes, *c);
+      std::vector<std::string> all = sets;
+      for (std::size_t j = 0; j < axes.size(); ++j) all.push_back(axes[j].resolved + "=" + c->values[j]);
+      // the case's messages go to its log.txt
+      std::FILE* log = std::fopen((c->dir / "log.txt").c_str(), "w");
+      const auto started = clock::now();
+      try {
+        RunControl ctl;
+        ctl.out_dir = c->dir.string();
+        ctl.threads = 1;
+        ctl.stop = stopping;
+        ctl.log = log;
+        Result r = run(Case::load(scenario, all), ctl);
+        c->exit_code = r.exit_code();
+        c->summary = std::move(r.summary);
+      } catch (const ScenarioError& e) {
+        if (log) std::fprintf(log, "augur: error: %s\n", e.what());
+        c->exit_code = kExitBadInput;
+      } catch (const std::exception& e) {
+        if (log) std::fprintf(log, "augur: run failed: %s\n", e.what());
+        c->exit_code = kExitFailed;
+      }
+      if (log) std::fclose(log);
+      c->wall_s = std::chrono::duration<double>(clock::now() - started).count();
+      std::lock_guard lock(mu);
+      ++done;
+      ++ran;
+      const double el = std::chrono::duration<double>(clock::now() - t0).count();
+      std::string which;
+      for (std::size_t j = 0; j < axes.size(); ++j) which += (j ? " " : "") + axes[j].key + "=" + c->values[j];
+      if (stopping() && !told) {
+        told = true;
+        std::fprintf(stderr, "augur sweep: interrupted; the running cases stop with their checkpoints\n");
+      }
+      std::fprintf(stderr, "augur sweep: %zu/%zu %s: %s (exit %d) in %s; elapsed %s, ETA %s\n", done, total,
+                   c->dir.filename().c_str(), which.c_str(), c->exit_code, clock_text(c->wall_s).c_str(),
+                   clock_text(el).c_str(),
+                   stopping() ? "--:--" : clock_text(el * static_cast<double>(total - done) / static_cast<double>(ran)).c_str());
+      if (c->exit_code != 0 && c->exit_code != kExitInterrupted)
+        std::fprintf(stderr, "augur sweep: %s failed; see %s\n", c->dir.filename().c_str(), (c->dir / "log.txt").c_str());
     }
-    if (running.empty()) break;
-    int st = 0;
-    const pid_t pid = ::waitpid(-1, &st, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    Case& c = cases[it->second.first];
-    c.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-    c.wall_s = std::chrono::duration<double>(clock::now() - it->second.second).count();
-    running.erase(it);
-    ++done;
-    ++ran;
-    const double el = std::chrono::duration<double>(clock::now() - t0).count();
-    std::string which;
-    for (std::size_t j = 0; j < axes.size(); ++j) which += (j ? " " : "") + axes[j].key + "=" + c.values[j];
-    std::fprintf(stderr, "augur sweep: %zu/%zu %s: %s (exit %d) in %s; elapsed %s, ETA %s\n", done, total,
-                 c.dir.filename().c_str(), which.c_str(), c.exit_code, clock_text(c.wall_s).c_str(), clock_text(el).c_str(),
-                 g_stop.load() ? "--:--" : clock_text(el * static_cast<double>(total - done) / static_cast<double>(ran)).c_str());
-    if (c.exit_code != 0 && c.exit_code != kExitInterrupted)
-      std::fprintf(stderr, "augur sweep: %s failed; see %s\n", c.dir.filename().c_str(), (c.dir / "log.txt").c_str());
-  }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(total)); ++j) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
   write_table(dir, scenario, sets, axes, cases);
   std::fprintf(stderr, "augur sweep: wrote %s and %s\n", (dir / "sweep.csv").c_str(), (dir / "sweep.json").c_str());
   if (g_stop.load()) return kExitInterrupted;
   if (plots) make_plots(dir);
-  for (const Case& c : cases)
+  for (const SweepCase& c : cases)
     if (c.exit_code != 0) return kExitFailed;
   return kExitOk;
 }

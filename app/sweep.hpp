@@ -1,7 +1,7 @@
 // `augur sweep`: a parameter study.  The cartesian product of the --vary
-// values, each case run as `augur run SCENARIO --set KEY=VALUE ...` in a child
-// process (one thread each, N at a time), then one table of the cases'
-// summary.json figures: DIR/sweep.csv and DIR/sweep.json, and the plots of
+// values, each case the scenario with --set KEY=VALUE ... run in this process
+// (one thread each, N at a time), then one table of the cases' Summary
+// figures: DIR/sweep.csv and DIR/sweep.json, and the plots of
 // scripts/plot_sweep.py (docs/scenario_format.md, "Parameter sweeps").
 #pragma once
 
@@ -29,7 +29,7 @@ std::vector<std::string> parse_sweep_values(const std::string& spec, const std::
 std::string resolve_sweep_key(const std::string& scenario_text, const std::string& key, const std::string& arg);
 
 // The command: augur sweep SCENARIO --vary KEY=SPEC [--vary ...] [--out DIR] [--jobs N] [--set k=v]
-// [--no-plots].  `exe` is the augur binary the cases run with.  Returns an exit code.
-int sweep_command(const std::vector<std::string>& args, const std::string& exe);
+// [--no-plots].  The cases run in this process (app/case.hpp run()), `--jobs` at a time.  Returns an exit code.
+int sweep_command(const std::vector<std::string>& args);
 
 }  // namespace augur::app

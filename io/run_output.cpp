@@ -518,6 +518,14 @@ void RunOutput::append_csv(const std::vector<std::vector<double>>& rows) {
   index_stale_ = true;
 }
 
+std::vector<std::vector<double>> RunOutput::written_rows() const {
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(rows_), std::vector<double>(columns_.size()));
+  for (std::size_t c = 0; c < series_.size(); ++c)
+    for (std::size_t r = 0; r < rows.size() && r < series_[c].size(); ++r) rows[r][c] = series_[c][r];
+  rows.insert(rows.end(), pending_.begin(), pending_.end());
+  return rows;
+}
+
 void RunOutput::flush() {
   if (!open_) return;
   append_csv(pending_);

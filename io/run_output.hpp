@@ -103,6 +103,8 @@ class RunOutput {
   std::size_t column(std::string_view name) const;  // index of a column; throws if absent
   std::int64_t rows() const { return rows_ + static_cast<std::int64_t>(pending_.size()); }
   std::int64_t snapshots() const { return static_cast<std::int64_t>(snaps_.size()); }
+  // every row so far (series.csv and the buffer), row by row: after reopen(), the rows kept
+  std::vector<std::vector<double>> written_rows() const;
 
  private:
   struct SnapshotInfo {
