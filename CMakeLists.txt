@@ -17,6 +17,12 @@ option(AUGUR_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # On: everything compiled for the build machine only (-march=native).
 option(AUGUR_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(AUGUR_WERROR "Treat warnings as errors" OFF)
+option(AUGUR_BUILD_PYTHON "Build the augur Python module (pybind11, /usr/bin/python3)" ON)
+# the Python module is a shared object that links the static libraries: they are
+# position independent (without interposition, so calls stay direct and inlinable)
+if(AUGUR_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -28,7 +34,7 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 # project-wide warning and optimisation flags, applied per target
 add_library(augur_options INTERFACE)
 target_compile_options(augur_options INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -fno-semantic-interposition
   $<$<BOOL:${AUGUR_WERROR}>:-Werror>
   $<$<CONFIG:Release,RelWithDebInfo>:-O3 -fno-math-errno>
   $<$<BOOL:${AUGUR_NATIVE}>:-march=native>)
@@ -51,6 +57,10 @@ add_subdirectory(coupling)
 add_subdirectory(geometry)
 add_subdirectory(bench)
 add_subdirectory(app)
+add_subdirectory(cli)
+if(AUGUR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(AUGUR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -36,11 +36,14 @@ class Case {
   static Case from_checkpoint(const std::string& dir);
 
   const Scenario& scenario() const { return *sc_; }
-  // Replaces the value at a key path (as --set) and validates the whole scenario again;
-  // throws ScenarioError and leaves the case unchanged on bad input.
+  // Replaces the value at a key path (as --set; a default too) and validates the whole
+  // scenario again; throws ScenarioError and leaves the case unchanged on bad input.
+  // Aliases as for augur sweep: screw.rpm, screw.pitch_m.
   void set(const std::string& key, const std::string& value);
   // The value at a key path as the loader read it (given or default); throws ScenarioError if no such parameter.
   const ScenarioParam& param(const std::string& key) const;
+  // the key path an alias stands for (other keys as given)
+  std::string resolve(const std::string& key) const;
   const std::vector<ScenarioParam>& params() const { return sc_->params; }
   const std::vector<std::string>& overrides() const { return overrides_; }
   // non-empty: the run folder whose checkpoint is the initial state
@@ -75,6 +78,8 @@ struct RunControl {
   std::function<bool()> stop;
   std::int64_t interrupt_after_steps = -1;  // stop as if interrupted after this many steps (tests; -1: never)
   double checkpoint_interval_s = 600;       // wall-clock seconds between safety checkpoints (0: only at the end)
+  // out_dir holds an earlier run: replace its files (false: refuse a folder that is not empty)
+  bool overwrite = false;
   std::FILE* log = stderr;                  // warnings and the failure line; nullptr: silent
 };
 

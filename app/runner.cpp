@@ -20,9 +20,12 @@
 
 #include "app/case.hpp"
 #include "app/checkpoint.hpp"
+#include "app/run_folder.hpp"
+#include "app/signals.hpp"
 #include "app/transient.hpp"
 #include "app/estimates.hpp"
 #include "app/sensors.hpp"
+#include "app/sweep.hpp"
 #include "dem/isa.hpp"
 #include "dem/simulation.hpp"
 #include "io/run_output.hpp"
@@ -60,6 +63,7 @@ class Runner {
 
   // A new run from the fills.
   Result start() {
+    claim(RunFolder::Use::fresh);
     try {
       sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
       make_machine();
@@ -86,7 +90,18 @@ class Runner {
   // A new run from the state in another run folder's checkpoint (Case::from_checkpoint):
   // the series and the summary's windows start there.
   Result start_from(const fs::path& from) {
-    restore((from / "checkpoint.bin").string());
+    claim(RunFolder::Use::fresh);
+    const dem::State& s = restore((from / "checkpoint.bin").string());
+    for (const std::int32_t m : s.particles.material)
+      if (m >= sc_.model.materials.size())
+        throw ScenarioError(sc_.path + ": the checkpoint in " + from.string() + " has particles of material " + std::to_string(m) +
+                            ", which this scenario does not define; keep the materials of the saved run");
+    // a changed scenario: the contact lists and forces are made again with its parameters (the
+    // particles keep their saved size and mass); an unchanged one continues bitwise
+    std::ifstream saved(from / "scenario.yaml", std::ios::binary);
+    std::stringstream text;
+    text << saved.rdbuf();
+    if (text.str() != sc_.text) sim_->refresh_forces();
     create_output();
     record(true);
     return loop();
@@ -94,6 +109,7 @@ class Runner {
 
   // The run in dir_ continued from its checkpoint (augur run --resume).
   Result resume() {
+    claim(RunFolder::Use::resume);
     const dem::State& s = restore((dir_ / "checkpoint.bin").string());
     make_columns();
     out_.emplace(io::RunOutput::reopen(dir_, s.step, {sc_.text, sc_.seed, ctl_.threads}, column_names(), kOutput));
@@ -107,13 +123,17 @@ class Runner {
  private:
   bool writes() const { return !dir_.empty(); }
 
+  // the output folder, locked for this run (app/run_folder.hpp)
+  void claim(RunFolder::Use use) {
+    if (!writes()) return;
+    if (use == RunFolder::Use::fresh && ctl_.overwrite) use = RunFolder::Use::overwrite;
+    folder_.emplace(dir_, use);
+  }
+
   // the output folder of a new run (nothing when in memory only)
   void create_output() {
     make_columns();
-    if (!writes()) return;
-    fs::create_directories(dir_);
-    // a new run: nothing of an earlier run in this folder may be resumed or read as this one's
-    for (const char* f : {"checkpoint.bin", "checkpoint.json", "summary.json"}) fs::remove(dir_ / f);
+    if (!writes()) return;  // the folder is claimed, empty of any earlier run
     io::write_file_atomic(dir_ / "scenario.yaml", sc_.text);
     io::write_file_atomic(dir_ / "source_path.txt", fs::absolute(sc_.path).string());
     out_.emplace(io::RunOutput::create(dir_, {sc_.text, sc_.seed, ctl_.threads}, column_names(), kOutput));
@@ -579,7 +599,7 @@ class Runner {
     };
     if (coupling_) {
       const machine::ShaftTrainEnergy en = train_->energy();
-      if (sc_.machine->drive == "speed") {
+      if (sc_.machine->drive == DriveKind::speed) {
         term(true, "drive_work_J", en.motor_work_J - start("motor_work_J"));
       } else {
         term(true, "electrical_J", electrical_J_ - start("electrical_energy_J"));
@@ -600,14 +620,15 @@ class Runner {
         walls += E.wall_work_J[w] - start("wall." + sc_.model.walls[w].name + ".work_J");
     term(true, "moving_walls_J", walls);
     term(true, "inserted_particles_J", E.inserted_J - start("particle_energy_inserted_J"));
+    // each term a sum of changes, so that a balance over no time is exactly zero
     term(false, "contact_normal_damping_J",
-         E.pair_normal_J + E.wall_normal_J - start("dissipated_pair_normal_J") - start("dissipated_wall_normal_J"));
-    term(false, "contact_tangential_J",
-         E.pair_tangential_J + E.wall_tangential_J - start("dissipated_pair_tangential_J") - start("dissipated_wall_tangential_J"));
+         (E.pair_normal_J - start("dissipated_pair_normal_J")) + (E.wall_normal_J - start("dissipated_wall_normal_J")));
+    term(false, "contact_tangential_J", (E.pair_tangential_J - start("dissipated_pair_tangential_J")) +
+                                            (E.wall_tangential_J - start("dissipated_wall_tangential_J")));
     term(false, "contact_rolling_J",
-         E.pair_rolling_J + E.wall_rolling_J - start("dissipated_pair_rolling_J") - start("dissipated_wall_rolling_J"));
+         (E.pair_rolling_J - start("dissipated_pair_rolling_J")) + (E.wall_rolling_J - start("dissipated_wall_rolling_J")));
     term(false, "particle_kinetic_change_J",
-         e.kinetic_translational_J + e.kinetic_rotational_J - start("kinetic_energy_J") - start("rotational_energy_J"));
+         (e.kinetic_translational_J - start("kinetic_energy_J")) + (e.kinetic_rotational_J - start("rotational_energy_J")));
     term(false, "particle_potential_change_J", e.gravitational_J - start("potential_energy_J"));
     term(false, "particle_elastic_change_J", e.elastic_J - start("elastic_energy_J"));
     term(false, "discharged_particles_J", E.discharged_J - start("particle_energy_discharged_J"));
@@ -646,7 +667,7 @@ class Runner {
     const MachineSpec& ms = *sc_.machine;
     TransientInputs in;
     in.t_start_s = ms.start_s;
-    if (const auto* ind = std::get_if<machine::InductionDrive>(&ms.motor.motor); ind && ms.drive == "induction")
+    if (const auto* ind = std::get_if<machine::InductionDrive>(&ms.motor.motor); ind && ms.drive == DriveKind::induction)
       in.t_start_s = std::visit([](const auto& s) { return s.t_on_s; }, ind->starter);
     in.window_start_s = window_start_s;
     const machine::TorqueLimiter& lim = ms.train.limiter;
@@ -688,7 +709,7 @@ class Runner {
     coupling::Drive drive;
     const double N = ms.train.gear.ratio, w_full = ms.speed_rpm * 2 * std::numbers::pi / 60;
     const double t0 = ms.start_s, ramp = ms.ramp_s;
-    if (ms.drive == "speed") {
+    if (ms.drive == DriveKind::speed) {
       drive.speed = [=](double t) {
         if (t <= t0) return 0.0;
         const double f = ramp > 0 ? std::min(1.0, (t - t0) / ramp) : 1.0;
@@ -708,6 +729,7 @@ class Runner {
   const Scenario& sc_;
   RunControl ctl_;
   fs::path dir_;  // the output folder; empty: in memory only
+  std::optional<RunFolder> folder_;  // its lock, held while the run writes
   std::unique_ptr<dem::Simulation> sim_;
   std::optional<io::RunOutput> out_;
   std::optional<machine::ShaftTrain> train_;
@@ -812,6 +834,18 @@ Result run_in_process(const Scenario& sc, RunControl ctl, const std::string& fro
 
 // --- the case ---------------------------------------------------------------------
 
+FillCheck place_fills(const Scenario& sc) {
+  dem::Simulation sim(sc.model, sc.seed);
+  for (std::size_t k = 0; k < sc.fills.size(); ++k) {
+    try {
+      sim.fill(sc.fills[k]);
+    } catch (const dem::InsertionError& e) {
+      throw ScenarioError(fill_location(sc, k) + ": " + e.what());
+    }
+  }
+  return {sim.state().particles.size(), sim.particle_mass_kg()};
+}
+
 Case Case::load(const std::string& path, std::vector<std::string> overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path + ": cannot read the scenario file");
@@ -842,16 +876,68 @@ Case Case::from_checkpoint(const std::string& dir) {
   return c;
 }
 
-void Case::set(const std::string& key, const std::string& value) {
+std::string Case::resolve(const std::string& key) const { return resolve_sweep_key(sc_->text, key, key); }
+
+namespace {
+
+// The text with the mappings above a key path created where absent ("health.max_speed_ratio" in a
+// scenario without health:), so that a default can be set like a given value.
+std::string with_parents(const std::string& text, const std::string& key) {
+  YAML::Node doc = YAML::Load(text);
+  YAML::Node n = doc;
+  bool added = false;
+  std::string part;
+  for (std::size_t i = 0; i <= key.size(); ++i) {
+    const char ch = i < key.size() ? key[i] : '.';
+    if (ch != '.' && ch != '[') {
+      part += ch;
+      continue;
+    }
+    if (i == key.size()) break;  // the leaf itself is set by the override
+    if (!part.empty()) {
+      if (!n.IsMap()) return text;
+      if (!n[part].IsDefined()) {
+        n[part] = YAML::Node(YAML::NodeType::Map);
+        added = true;
+      }
+      n.reset(n[part]);
+    }
+    part.clear();
+    if (ch == '[') {
+      const std::size_t close = key.find(']', i);
+      if (close == std::string::npos || !n.IsSequence()) return text;
+      const std::size_t idx = std::stoul(key.substr(i + 1, close - i - 1));
+      if (idx >= n.size()) return text;
+      n.reset(n[idx]);
+      i = close;
+      if (i + 1 < key.size() && key[i + 1] == '.') ++i;
+    }
+  }
+  if (!added) return text;
+  YAML::Emitter em;
+  em << doc;
+  return em.c_str();
+}
+
+}  // namespace
+
+void Case::set(const std::string& key_or_alias, const std::string& value) {
+  const std::string key = resolve(key_or_alias);
+  // a default of a section the file leaves out: the section is made (only for parameters the loader reads)
+  std::string text = text_;
+  for (const ScenarioParam& p : sc_->params)
+    if (p.path == key && !p.given) text = with_parents(text_, key);
   std::vector<std::string> o = overrides_;
   // a key set again replaces its earlier value
   std::erase_if(o, [&](const std::string& kv) { return kv.rfind(key + "=", 0) == 0; });
   o.push_back(key + "=" + value);
-  sc_ = std::make_shared<const Scenario>(parse_scenario(text_, path_, o));
+  sc_ = std::make_shared<const Scenario>(parse_scenario(text, path_, o));
+  text_ = std::move(text);
   overrides_ = std::move(o);
 }
 
-const ScenarioParam& Case::param(const std::string& key) const {
+const ScenarioParam& Case::param(const std::string& key_or_alias) const {
+  const std::string key = resolve(key_or_alias);
   for (const ScenarioParam& p : sc_->params)
     if (p.path == key) return p;
   throw ScenarioError(key + ": no such parameter in " + path_ + " (augur params " + path_ + " lists them)");
@@ -872,33 +958,14 @@ Result run(const Case& c, const RunControl& control) { return run_in_process(c.s
 
 namespace {
 
-// --- interruption -------------------------------------------------------------
-std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
-
-struct SignalGuard {
-  struct sigaction old_int {}, old_term {};
-  SignalGuard() {
-    g_signal.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
-
 RunControl cli_control(const RunOptions& opt) {
   RunControl ctl;
   ctl.out_dir = opt.out_dir;
   ctl.threads = opt.threads;
   ctl.interrupt_after_steps = opt.interrupt_after_steps;
   ctl.checkpoint_interval_s = opt.checkpoint_interval_s;
-  ctl.stop = [] { return g_signal.load() != 0; };
+  ctl.overwrite = opt.overwrite;
+  ctl.stop = stop_requested;
   if (opt.progress) {
     const bool tty = isatty(STDERR_FILENO);
     ctl.progress_interval_s = tty ? 1.0 : 10.0;
@@ -916,7 +983,7 @@ RunControl cli_control(const RunOptions& opt) {
 }  // namespace
 
 Result run_cli(const Scenario& sc, const RunOptions& opt) {
-  SignalGuard guard;
+  StopSignalScope signals;
   return run_in_process(sc, cli_control(opt), "");
 }
 
@@ -926,7 +993,7 @@ int resume_run(const std::string& dir, RunOptions opt) {
   need_run_folder(dir);
   const Case c = Case::from_checkpoint(dir);
   opt.out_dir = dir;
-  SignalGuard guard;
+  StopSignalScope signals;
   return run(c, cli_control(opt)).exit_code();
 }
 

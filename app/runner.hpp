@@ -30,6 +30,7 @@ struct RunOptions {
   std::int64_t interrupt_after_steps = -1;
   // wall-clock seconds between safety checkpoints (0: only at the end or on interruption)
   double checkpoint_interval_s = 600;
+  bool overwrite = false;  // replace the earlier run in out_dir (false: refuse a folder that is not empty)
 };
 
 // Runs a scenario from the start; returns an exit code.  Throws ScenarioError on bad input.
@@ -44,6 +45,14 @@ std::string clock_text(double s);
 // checkpoint, and the progress line goes to stderr.
 Result run_cli(const Scenario& sc, const RunOptions& opt);
 int run_scenario(const Scenario& sc, const RunOptions& opt);  // run_cli(...).exit_code()
+
+// The fills placed as a run places them, without a step (augur check): what run refuses, check
+// refuses, with the fill's file and line.
+struct FillCheck {
+  std::size_t particles = 0;
+  double mass_kg = 0;
+};
+FillCheck place_fills(const Scenario& sc);
 // Continues the run in dir from its checkpoint (threads default to the saved count when opt.threads <= 0).
 int resume_run(const std::string& dir, RunOptions opt);
 

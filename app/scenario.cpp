@@ -91,7 +91,44 @@ class Obj {
   }
   int line() const { return n_.Mark().line + 1; }
 
+  // A required key is absent (or a choice among keys fails): a present key that is a near miss of
+  // it or of a key already asked for is named first -- the typo, not what it hid.
+  [[noreturn]] void missing(const std::string& k, const std::string& expected) {
+    near_miss(k, expected);
+    fail(k, expected);
+  }
+  void near_miss(const std::string& k, const std::string& expected) const {
+    for (const auto& kv : n_) {
+      const std::string x = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      if (x.empty() || known_.count(x) || x == k) continue;
+      std::string best = near(x, k) ? k : "";
+      for (const std::string& n : known_)
+        if (near(x, n) && (best.empty() || edit_distance(x, n) < edit_distance(x, best))) best = n;
+      if (!best.empty())
+        throw ScenarioError(location(kv.first, key_path(x)) + ": " + key_path(x) + ": unknown key; did you mean '" + best +
+                            "'? (else " + key_path(k) + ": expected " + expected + ")");
+    }
+  }
+  // a near miss: edits (insert, delete, replace, swap two neighbours) within 1 for keys of up to
+  // 5 characters, 2 for longer ones
+  static bool near(const std::string& a, const std::string& b) {
+    return edit_distance(a, b) <= (std::min(a.size(), b.size()) <= 5 ? 1u : 2u);
+  }
+  // optimal string alignment distance (Damerau-Levenshtein without repeated edits of a substring)
+  static std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i)
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[a.size()][b.size()];
+  }
+
   [[noreturn]] void fail(const std::string& k, const std::string& expected) {
+    if (!n_[k].IsDefined()) near_miss(k, expected);
     fail_at(n_[k].IsDefined() ? n_[k] : n_, key_path(k), show(n_[k]), expected);
   }
   [[noreturn]] void fail_at(const YAML::Node& where, const std::string& key, const std::string& value,
@@ -107,7 +144,7 @@ class Obj {
 
   // --- scalars (each noted in Scenario::params) ---------------------------------
   double num(const std::string& k, const std::string& expected, const std::function<bool(double)>& ok) {
-    if (!has(k)) fail(k, "a number (required): " + expected);
+    if (!has(k)) missing(k, "a number (required): " + expected);
     return note(k, num_value(k, expected, ok), expected);
   }
   double num(const std::string& k, double dflt, const std::string& expected, const std::function<bool(double)>& ok) {
@@ -141,7 +178,7 @@ class Obj {
   }
   Vec3 vec3(const std::string& k, const Vec3& dflt, bool required = false) {
     if (!has(k)) {
-      if (required) fail(k, "a list of three numbers [x, y, z] (required)");
+      if (required) missing(k, "a list of three numbers [x, y, z] (required)");
       note_vec3(k, dflt);
       return dflt;
     }
@@ -178,7 +215,7 @@ class Obj {
   std::vector<Obj> list(const std::string& k, bool required = false) {
     std::vector<Obj> out;
     if (!has(k)) {
-      if (required) fail(k, "a list (required)");
+      if (required) missing(k, "a list (required)");
       return out;
     }
     const YAML::Node v = node(k);
@@ -188,7 +225,7 @@ class Obj {
   }
   Obj child(const std::string& k, bool required) {
     if (!has(k)) {
-      if (required) fail(k, "a mapping (required)");
+      if (required) missing(k, "a mapping (required)");
       return Obj(src_, YAML::Node(YAML::NodeType::Map), key_path(k));
     }
     return Obj(src_, node(k), key_path(k), n_);
@@ -200,8 +237,11 @@ class Obj {
       const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
       if (!known_.count(k)) {
         std::vector<std::string> names(known_.begin(), known_.end());
+        std::string closest;
+        for (const std::string& n : names)
+          if (Obj::near(n, k) && (closest.empty() || edit_distance(n, k) < edit_distance(closest, k))) closest = n;
         throw ScenarioError(location(kv.first, key_path(k)) + ": " + key_path(k) + ": unknown key; expected one of " +
-                            join(names));
+                            join(names) + (closest.empty() ? "" : " (did you mean '" + closest + "'?)"));
       }
     }
   }
@@ -216,7 +256,7 @@ class Obj {
   // a scalar's text without noting it (str and choice note it)
   std::string text(const std::string& k, const std::string& dflt, bool required) {
     if (!has(k)) {
-      if (required) fail(k, "a string (required)");
+      if (required) missing(k, "a string (required)");
       return dflt;
     }
     if (!node(k).IsScalar()) fail(k, "a string");
@@ -572,6 +612,10 @@ void apply_override(YAML::Node root, const std::string& kv, Source& src) {
   std::string cur;
   for (std::size_t i = 0; i < key.size(); ++i) {
     const char c = key[i];
+    // a name between two dots, before the first or after the last is empty: "time..end_s", ".a", "a."
+    const bool after_index = i > 0 && key[i - 1] == ']';
+    if ((c == '.' && cur.empty() && !after_index) || (c == '.' && i + 1 == key.size()))
+      throw ScenarioError("--set " + key + ": an empty name in the key path; expected key.path=value, e.g. --set time.end_s=0.5");
     if (c == '.' || c == '[') {
       if (!cur.empty()) parts.emplace_back(cur);
       cur.clear();
@@ -970,14 +1014,15 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
   }
   {
     Obj d = mo.child("drive", true);
-    ms.drive = d.choice("type", "", {"speed", "induction", "dc"});
+    const std::string type = d.choice("type", "", {"speed", "induction", "dc"});
+    ms.drive = type == "speed" ? DriveKind::speed : type == "induction" ? DriveKind::induction : DriveKind::dc;
     ms.train.rotor_bearing = read_bearing(d, "bearing");
     ms.start_s = d.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
     double rotor_J = 0;
-    if (ms.drive == "speed") {
+    if (ms.drive == DriveKind::speed) {
       ms.speed_rpm = d.num("rpm", "the shaft speed (rev/min)", any);
       ms.ramp_s = d.num("ramp_s", 0.0, "a ramp time >= 0 (s)", non_negative);
-    } else if (ms.drive == "induction") {
+    } else if (ms.drive == DriveKind::induction) {
       read_induction(d, ms);
       rotor_J = ms.motor.motor.index() == 1 ? std::get<machine::InductionDrive>(ms.motor.motor).motor.J_rotor_kg_m2 : 0;
     } else {
@@ -992,13 +1037,13 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
       rotor_J = dc.J_rotor_kg_m2;
       ms.motor.motor = dc;
     }
-    if (ms.drive != "speed") read_protection(d, ms.motor.protection);
+    if (ms.drive != DriveKind::speed) read_protection(d, ms.motor.protection);
     // the rotor side of the train: motor rotor plus gearbox input, if given apart
     ms.train.rotor_inertia_kg_m2 = d.num("rotor_inertia_kg_m2", rotor_J,
                                          "the motor rotor's moment of inertia > 0 (kg m^2; the gearbox's input_inertia_kg_m2 and output_inertia_kg_m2 are added to it)", positive);
     if (!(ms.train.rotor_inertia_kg_m2 > 0)) d.fail("rotor_inertia_kg_m2", "the rotor-side moment of inertia > 0 (kg m^2)");
     try {
-      if (ms.drive != "speed") machine::validate(ms.motor);
+      if (ms.drive != DriveKind::speed) machine::validate(ms.motor);
     } catch (const std::exception& e) {
       d.fail("type", std::string("consistent drive data: ") + e.what());
     }
@@ -1014,7 +1059,7 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
     constexpr double kMaxOmegaDt = 0.2;
     const double N = ms.train.gear.ratio, Jr = ms.train.rotor_inertia_kg_m2 + machine::gearbox_reflected_inertia_kg_m2(ms.train.gear);
     // an ideal speed source holds the rotor: the mode is then the screw's on the spring alone
-    const double Jr_out = ms.drive == "speed" ? std::numeric_limits<double>::infinity() : N * N * Jr;
+    const double Jr_out = ms.drive == DriveKind::speed ? std::numeric_limits<double>::infinity() : N * N * Jr;
     const double wc = machine::coupling_natural_frequency_rad_s(ms.train.coupling, Jr_out, ms.train.screw_inertia_kg_m2);
     const double span = ms.coupling.interval_steps * m.dt_s;
     ms.coupling_omega_dt = wc * span;
@@ -1023,7 +1068,7 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
       const double stiff_ok = ms.train.coupling.stiffness_Nm_rad * std::pow(kMaxOmegaDt / ms.coupling_omega_dt, 2);
       c.fail(c.has("interval_steps") ? "interval_steps" : "stiffness_Nm_rad",
              "an exchange interval short against the torsional mode: omega_c K dt = " + sci3(ms.coupling_omega_dt) + " > " +
-                 sci3(kMaxOmegaDt) + (ms.drive == "speed" ? " (omega_c = sqrt(k / J_s), the speed source holding the rotor, = " : " (omega_c = sqrt(k (1/J_s + 1/(N^2 J_r))) = ") + sci3(wc) + " rad/s, K dt = " + sci3(span) +
+                 sci3(kMaxOmegaDt) + (ms.drive == DriveKind::speed ? " (omega_c = sqrt(k / J_s), the speed source holding the rotor, = " : " (omega_c = sqrt(k (1/J_s + 1/(N^2 J_r))) = ") + sci3(wc) + " rad/s, K dt = " + sci3(span) +
                  " s); " + (k_ok >= 1 ? "lower interval_steps to " + std::to_string(k_ok) + ", " : std::string()) +
                  "lower stiffness_Nm_rad to " + sci3(stiff_ok) + ", or use type: rigid");
     }
@@ -1233,12 +1278,26 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     used.insert(mat);
     vmax = std::max(vmax, augur::norm(v) + std::sqrt(3.0) * jitter);
   };
+  // a fill or inlet region must lie in the domain (along its closed axes): what it places
+  // outside is lost at once
+  auto inside_domain = [&](Obj& o, const dem::Region& r) {
+    Vec3 lo, hi;
+    r.bounds(lo, hi);
+    const double tol = 1e-9 * augur::norm(m.domain.hi - m.domain.lo);
+    for (int k = 0; k < 3; ++k)
+      if (!m.domain.periodic[static_cast<std::size_t>(k)] && (lo[k] < m.domain.lo[k] - tol || hi[k] > m.domain.hi[k] + tol))
+        o.fail("region", "a region inside the domain (lo_m [" + number_text(m.domain.lo.x) + ", " + number_text(m.domain.lo.y) +
+                             ", " + number_text(m.domain.lo.z) + "], hi_m [" + number_text(m.domain.hi.x) + ", " +
+                             number_text(m.domain.hi.y) + ", " + number_text(m.domain.hi.z) +
+                             "]): the particles it places outside are lost at once");
+  };
   std::set<std::string> names;
   for (Obj& o : root.list("fill")) {
     dem::Fill f;
     f.name = o.str("name", "fill" + std::to_string(sc.fills.size()));
     if (!names.insert(f.name).second) o.fail("name", "a name not used before");
     f.region = read_region(o, "region");
+    inside_domain(o, f.region);
     const bool count = o.has("count"), mass = o.has("mass_kg");
     if (count == mass) o.fail("count", "exactly one of count (particles) or mass_kg");
     if (count) f.count = o.integer("count", 0, 1, 100'000'000);
@@ -1260,6 +1319,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     in.name = o.str("name", "inlet" + std::to_string(m.inlets.size()));
     if (!names.insert(in.name).second) o.fail("name", "a name not used before");
     in.region = read_region(o, "region");
+    inside_domain(o, in.region);
     in.mass_rate_kg_s = o.num("mass_rate_kg_s", "a mass rate > 0 (kg/s)", positive);
     in.start_s = o.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
     in.stop_s = o.num("stop_s", 1e300, "a time > start_s (s)", [&](double t) { return t > in.start_s; });

@@ -39,12 +39,15 @@ struct StepBound {
   double speed_limit_m_s = 0;
 };
 
+// What turns the shaft: an ideal speed source, an induction motor (with its starter), a DC motor.
+enum class DriveKind { speed, induction, dc };
+
 // The driven shaft: which wall it is, its drive train and its drive.
 struct MachineSpec {
   std::string wall_name;
   machine::ShaftTrainParams train;
   coupling::ShaftCouplingParams coupling;
-  std::string drive = "speed";     // speed (ideal source) | induction | dc
+  DriveKind drive = DriveKind::speed;
   double speed_rpm = 0;            // drive speed: screw speed reached after the ramp (rev/min)
   double ramp_s = 0;               // linear ramp from 0 (s)
   double start_s = 0;              // the drive starts (s)

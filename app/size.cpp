@@ -249,7 +249,7 @@ options:
                        speed ramp, else 0.2 s)
   --start-margin M     >= 1 (default 1.3: covers a 12 % mains voltage dip, T ~ V^2)
   --set key=value      scenario override for both runs (e.g. --set time.end_s=1.5)
-  --threads N, --quiet as for augur run
+  --threads N, --quiet, --overwrite as for augur run (--overwrite: replace DIR/steady and DIR/startup)
 Exit codes: 0 a motor was chosen, 1 none in the catalogue fits (or a run failed), 2 bad input.
 )";
 
@@ -268,7 +268,7 @@ double parse_number(const std::string& opt, const std::string& v, double lo) {
 double scenario_screw_rpm(const Scenario& sc) {
   const MachineSpec& ms = *sc.machine;
   const double N = ms.train.gear.ratio;
-  if (ms.drive == "speed") return ms.speed_rpm;
+  if (ms.drive == DriveKind::speed) return ms.speed_rpm;
   if (const auto* ind = std::get_if<machine::InductionDrive>(&ms.motor.motor)) {
     double f_scale = 1;
     if (const auto* v = std::get_if<machine::VfdRamp>(&ind->starter)) f_scale = v->f_target_Hz / ind->motor.f_rated_Hz;
@@ -389,6 +389,8 @@ int size_command(const std::vector<std::string>& a) {
       opt.threads = static_cast<int>(parse_number(arg, value(), 1.0));
     } else if (a[i] == "--quiet") {
       opt.progress = false;
+    } else if (a[i] == "--overwrite") {
+      opt.overwrite = true;
     } else if (a[i].rfind("--", 0) == 0) {
       throw ScenarioError("augur size: unknown option " + a[i] + " (see augur size --help)");
     } else if (scenario.empty()) {
@@ -405,7 +407,7 @@ int size_command(const std::vector<std::string>& a) {
     throw ScenarioError(scenario + ": machine: missing; expected a machine: section with the driven shaft (docs/scenario_format.md)");
   const MachineSpec& ms = *sc.machine;
   if (rpm == 0) rpm = scenario_screw_rpm(sc);
-  if (ramp < 0) ramp = ms.drive == "speed" ? ms.ramp_s : 0.2;
+  if (ramp < 0) ramp = ms.drive == DriveKind::speed ? ms.ramp_s : 0.2;
   if (out.empty()) out = "runs/" + sc.name + "_size";
   if (sc.fills.empty())
     std::fprintf(stderr, "augur size: warning: %s has no fill: the breakaway is that of the screw as it starts, not of a full conveyor\n",

@@ -22,6 +22,7 @@
 #include "app/case.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
+#include "app/signals.hpp"
 #include "io/run_output.hpp"
 
 namespace augur::app {
@@ -87,26 +88,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   out.push_back(cur);
   return out;
 }
-
-// --- interruption -------------------------------------------------------------
-std::atomic<int> g_stop{0};
-extern "C" void on_sweep_signal(int sig) { g_stop.store(sig); }
-
-struct SweepSignals {
-  struct sigaction old_int {}, old_term {};
-  SweepSignals() {
-    g_stop.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = on_sweep_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-  }
-  ~SweepSignals() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  }
-};
 
 struct SweepCase {
   std::vector<std::string> values;  // one per axis
@@ -423,13 +404,13 @@ int sweep_command(const std::vector<std::string>& a) {
   std::fprintf(stderr, "augur sweep: %zu cases of %s, %d at a time -> %s\n", total, scenario.c_str(), jobs, dir.c_str());
 
   // the pool: `jobs` threads in this process, each running one case at a time with one thread
-  SweepSignals guard;
+  StopSignalScope signals;
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   std::mutex mu;  // next, done, ran and the progress lines
   std::size_t next = 0, done = 0, ran = 0;  // ran: finished in this invocation (the ETA's rate)
   bool told = false;
-  auto stopping = [] { return g_stop.load() != 0; };
+  auto stopping = stop_requested;
   auto worker = [&] {
     for (;;) {
       SweepCase* c = nullptr;
@@ -455,6 +436,7 @@ int sweep_command(const std::vector<std::string>& a) {
         RunControl ctl;
         ctl.out_dir = c->dir.string();
         ctl.threads = 1;
+        ctl.overwrite = true;  // the sweep's own folder: an earlier case there is this case's, rerun
         ctl.stop = stopping;
         ctl.log = log;
         Result r = run(Case::load(scenario, all), ctl);
@@ -492,7 +474,7 @@ int sweep_command(const std::vector<std::string>& a) {
   for (std::thread& t : pool) t.join();
   write_table(dir, scenario, sets, axes, cases);
   std::fprintf(stderr, "augur sweep: wrote %s and %s\n", (dir / "sweep.csv").c_str(), (dir / "sweep.json").c_str());
-  if (g_stop.load()) return kExitInterrupted;
+  if (stop_requested()) return kExitInterrupted;
   if (plots) make_plots(dir);
   for (const SweepCase& c : cases)
     if (c.exit_code != 0) return kExitFailed;

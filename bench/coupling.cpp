@@ -80,17 +80,18 @@ RunTimes time_run(const std::string& text, const std::string& path, const std::s
   opt.threads = 1;
   opt.progress = false;
   opt.checkpoint_interval_s = 0;
+  opt.overwrite = true;  // the bench's scratch folder, one run after another
   const double c0 = cpu_seconds();
   const auto t0 = Clock::now();
-  const int rc = app::run_scenario(sc, opt);
+  const app::Result res = app::run_cli(sc, opt);
   RunTimes r;
   r.wall_s = seconds_since(t0);
   r.cpu_s = cpu_seconds() - c0;
+  const int rc = res.exit_code();
   if (rc != 0) throw std::runtime_error("the run of " + path + " failed (exit " + std::to_string(rc) + ")");
-  const YAML::Node sum = YAML::LoadFile(dir + "/summary.json");
-  r.steps = sum["step"].as<std::int64_t>();
-  r.particles = sum["particles"].as<std::int64_t>();
-  r.list_builds = sum["neighbour_list_builds"].as<std::int64_t>();
+  r.steps = res.summary.step;
+  r.particles = res.summary.particles;
+  r.list_builds = res.summary.neighbour_list_builds;
   return r;
 }
 

@@ -170,17 +170,18 @@ AugurRun run_augur(const Options& o, double end_s, const std::string& dir) {
   opt.threads = o.threads;
   opt.progress = false;
   opt.checkpoint_interval_s = 0;  // (one at the end: the start of the LIGGGHTS run)
+  opt.overwrite = true;           // the bench's scratch folder
   const double c0 = cpu_seconds();
   const auto t0 = Clock::now();
-  const int rc = app::run_scenario(sc, opt);
+  const app::Result res = app::run_cli(sc, opt);
   AugurRun r;
   r.wall_s = seconds_since(t0);
   r.cpu_s = cpu_seconds() - c0;
+  const int rc = res.exit_code();
   if (rc != 0) throw std::runtime_error("the Augur run to " + fmt("%g", end_s) + " s failed (exit " + std::to_string(rc) + ")");
-  r.series = io::read_series_csv(std::filesystem::path(dir) / "series.csv");
-  const YAML::Node sum = YAML::LoadFile(dir + "/summary.json");
-  r.hash = sum["state_hash"].as<std::string>();
-  r.list_builds = sum["neighbour_list_builds"].as<std::int64_t>();
+  r.series = res.series.table();
+  r.hash = res.summary.state_hash_hex();
+  r.list_builds = res.summary.neighbour_list_builds;
   return r;
 }
 

@@ -165,17 +165,18 @@ Timed run_once(const app::Scenario& sc, int threads, const std::string& dir) {
   opt.threads = threads;
   opt.progress = false;
   opt.checkpoint_interval_s = 0;
+  opt.overwrite = true;  // the bench's scratch folder, one run after another
   const double c0 = cpu_seconds();
   const auto t0 = Clock::now();
-  const int rc = app::run_scenario(sc, opt);
+  const app::Result res = app::run_cli(sc, opt);
   Timed t;
   t.wall_s = seconds_since(t0);
   t.cpu_s = cpu_seconds() - c0;
+  const int rc = res.exit_code();
   if (rc != 0) throw std::runtime_error("the run failed (exit " + std::to_string(rc) + ")");
-  const YAML::Node sum = YAML::LoadFile(dir + "/summary.json");
-  t.steps = sum["step"].as<std::int64_t>();
-  t.particles = sum["particles"].as<std::int64_t>();
-  t.hash = sum["state_hash"].as<std::string>();
+  t.steps = res.summary.step;
+  t.particles = res.summary.particles;
+  t.hash = res.summary.state_hash_hex();
   return t;
 }
 

@@ -6,7 +6,7 @@ PKGS="build-essential cmake ninja-build pkg-config git
  libbullet-dev libbullet-extras-dev libeigen3-dev libassimp-dev
  libhdf5-dev libyaml-cpp-dev libgtest-dev googletest
  libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-foundation-dev libtbb-dev
- python3 python3-matplotlib python3-h5py python3-numpy lammps liggghts
+ python3 python3-dev pybind11-dev python3-matplotlib python3-h5py python3-numpy lammps liggghts
  clang libclang-rt-14-dev"
 missing=""
 for p in $PKGS; do

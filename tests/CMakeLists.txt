@@ -24,3 +24,10 @@ foreach(src ${AUGUR_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*Validation.*" PROPERTIES LABELS validation
     TIMEOUT 7200 ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()
+
+# the Python module, from Debian's /usr/bin/python3 with the build's python/ folder on PYTHONPATH
+if(TARGET augur_python)
+  add_test(NAME Python.CaseRunsLikeTheCommandLine COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/test_augur.py)
+  set_tests_properties(Python.CaseRunsLikeTheCommandLine PROPERTIES LABELS unit TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;AUGUR_SOURCE_DIR=${PROJECT_SOURCE_DIR};AUGUR_EXE=$<TARGET_FILE:augur>")
+endif()
