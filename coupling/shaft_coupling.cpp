@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "machine/state_numbers.hpp"
+
 namespace augur::coupling {
 
 ShaftCoupling::ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, Drive drive)
@@ -20,11 +22,11 @@ ShaftCoupling::ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, c
 }
 
 void ShaftCoupling::begin() {
-  omega_ = train_.screw_speed_rad_s();
-  angle_ = 0;
-  dem::set_rotation(sim_.mutable_state().walls[p_.wall], p_.axis_point_m, p_.axis, angle_, omega_);
+  st_.omega_rad_s = train_.screw_speed_rad_s();
+  st_.angle_rad = 0;
+  dem::set_rotation(sim_.mutable_state().walls[p_.wall], p_.axis_point_m, p_.axis, st_.angle_rad, st_.omega_rad_s);
   sim_.refresh_forces();
-  last_torque_ = axial_torque();
+  st_.last_torque_Nm = axial_torque();
 }
 
 double ShaftCoupling::axial_torque() const {
@@ -35,20 +37,20 @@ double ShaftCoupling::axial_torque() const {
 void ShaftCoupling::step() {
   const double dt = sim_.model().dt_s;
   // 1. the wall at t + dt, turning at this interval's speed
-  angle_ += omega_ * dt;
-  dem::set_rotation(sim_.mutable_state().walls[p_.wall], p_.axis_point_m, p_.axis, angle_, omega_);
+  st_.angle_rad += st_.omega_rad_s * dt;
+  dem::set_rotation(sim_.mutable_state().walls[p_.wall], p_.axis_point_m, p_.axis, st_.angle_rad, st_.omega_rad_s);
   sim_.step();
   // 2. impulse with velocity-Verlet weights
   const double T = axial_torque();
-  impulse_ += 0.5 * dt * (last_torque_ + T);
-  dem_work_J_ += 0.5 * dt * (last_torque_ + T) * omega_;
-  last_torque_ = T;
-  if (++k_ == p_.interval_steps) exchange();
+  st_.impulse_Nms += 0.5 * dt * (st_.last_torque_Nm + T);
+  st_.dem_work_J += 0.5 * dt * (st_.last_torque_Nm + T) * st_.omega_rad_s;
+  st_.last_torque_Nm = T;
+  if (++st_.steps == p_.interval_steps) exchange();
 }
 
 void ShaftCoupling::exchange() {
-  const double span = k_ * sim_.model().dt_s;
-  const double load = impulse_ / span;
+  const double span = st_.steps * sim_.model().dt_s;
+  const double load = st_.impulse_Nms / span;
   const int sub = std::max(1, static_cast<int>(std::ceil(span / train_.max_step_s() - 1e-12)));
   const double h = span / sub;
   const double t0 = sim_.state().time_s - span;
@@ -64,27 +66,17 @@ void ShaftCoupling::exchange() {
     }
     motor_mean += Tm / sub;
   }
-  last_load_Nm_ = load;
-  last_motor_Nm_ = motor_mean;
-  omega_ = train_.screw_speed_rad_s();
-  impulse_ = 0;
-  k_ = 0;
+  st_.load_torque_Nm = load;
+  st_.motor_torque_Nm = motor_mean;
+  st_.omega_rad_s = train_.screw_speed_rad_s();
+  st_.impulse_Nms = 0;
+  st_.steps = 0;
 }
 
-std::vector<double> ShaftCoupling::save() const {
-  return {omega_, angle_, impulse_, last_torque_, static_cast<double>(k_), last_load_Nm_, last_motor_Nm_, dem_work_J_};
-}
+std::vector<double> ShaftCoupling::save() const { return machine::to_numbers(st_); }
 
 void ShaftCoupling::load(const std::vector<double>& v) {
-  if (v.size() != 8) throw std::invalid_argument("coupling state: expected 8 numbers, got " + std::to_string(v.size()));
-  omega_ = v[0];
-  angle_ = v[1];
-  impulse_ = v[2];
-  last_torque_ = v[3];
-  k_ = static_cast<int>(v[4]);
-  last_load_Nm_ = v[5];
-  last_motor_Nm_ = v[6];
-  dem_work_J_ = v[7];
+  st_ = machine::from_numbers<ShaftCouplingState>(v, "coupling state");
 }
 
 }  // namespace augur::coupling

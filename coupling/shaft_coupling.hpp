@@ -45,6 +45,30 @@ struct Drive {
   std::function<double(double t_s)> speed;                             // ideal speed source (used if set)
 };
 
+// The coupling's own evolving numbers (checkpoints; the drive train saves its own), listed once in visit().
+struct ShaftCouplingState {
+  double omega_rad_s = 0;      // wall speed during this interval
+  double angle_rad = 0;        // wall angle
+  double impulse_Nms = 0;      // weighted torque sum of this interval
+  double last_torque_Nm = 0;   // T of the previous DEM step
+  int steps = 0;               // steps done in this interval
+  double load_torque_Nm = 0;   // mean particle torque over the last interval
+  double motor_torque_Nm = 0;  // mean motor torque over the last interval
+  double dem_work_J = 0;       // work the particles did on the screw so far
+
+  template <class Archive>
+  void visit(Archive& ar) {
+    ar("omega_rad_s", omega_rad_s);
+    ar("angle_rad", angle_rad);
+    ar("impulse_Nms", impulse_Nms);
+    ar("last_torque_Nm", last_torque_Nm);
+    ar("steps", steps);
+    ar("load_torque_Nm", load_torque_Nm);
+    ar("motor_torque_Nm", motor_torque_Nm);
+    ar("dem_work_J", dem_work_J);
+  }
+};
+
 class ShaftCoupling {
  public:
   ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, Drive drive);
@@ -56,21 +80,24 @@ class ShaftCoupling {
   void step();
 
   // mean torque of the particles on the screw about the axis over the last interval (N m)
-  double load_torque_Nm() const { return last_load_Nm_; }
-  double motor_torque_Nm() const { return last_motor_Nm_; }
+  double load_torque_Nm() const { return st_.load_torque_Nm; }
+  double motor_torque_Nm() const { return st_.motor_torque_Nm; }
   // work the particles did on the screw so far, from the DEM side (J)
-  double dem_work_on_screw_J() const { return dem_work_J_; }
+  double dem_work_on_screw_J() const { return st_.dem_work_J; }
   // Energy the staggered exchange lost (> 0) or made (< 0) so far (J): what the
   // drive train delivered, -integral T_load omega_s at Bullet's own speed, less
   // what the particles received, -integral T omega at the wall speed of each
   // interval (dem_work_on_screw_J).  It includes the work of the interval in
   // progress, not yet handed to Bullet.
-  double coupling_lag_J() const { return dem_work_J_ - train_.energy().load_work_J; }
+  double coupling_lag_J() const { return st_.dem_work_J - train_.energy().load_work_J; }
   const ShaftCouplingParams& params() const { return p_; }
 
   // The coupling's own evolving numbers (checkpoints; the drive train saves its own).
+  const ShaftCouplingState& state() const { return st_; }
+  void set_state(const ShaftCouplingState& s) { st_ = s; }
+  // The same as numbers, in ShaftCouplingState::visit order (machine/state_numbers.hpp).
   std::vector<double> save() const;
-  void load(const std::vector<double>& v);
+  void load(const std::vector<double>& v);  // throws std::invalid_argument on a wrong size
 
  private:
   double axial_torque() const;   // particles' torque on the wall about the axis, this step
@@ -80,12 +107,7 @@ class ShaftCoupling {
   machine::ShaftTrain& train_;
   ShaftCouplingParams p_;
   Drive drive_;
-  double omega_ = 0;       // wall speed during this interval (rad/s)
-  double angle_ = 0;       // wall angle (rad)
-  double impulse_ = 0;     // weighted torque sum of this interval (N m s)
-  double last_torque_ = 0; // T of the previous DEM step
-  int k_ = 0;              // steps done in this interval
-  double last_load_Nm_ = 0, last_motor_Nm_ = 0, dem_work_J_ = 0;
+  ShaftCouplingState st_;
 };
 
 }  // namespace augur::coupling

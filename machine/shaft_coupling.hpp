@@ -41,6 +41,14 @@ struct TorqueLimiterState {
   double slipped_energy_J = 0;     // dissipated by clutch slip so far
   bool broken = false;             // shear pin
   bool slipping = false;           // clutch slipping at the last evaluation
+
+  template <class Archive>
+  void visit(Archive& ar) {  // checkpoints (machine/state_numbers.hpp)
+    ar("slip_angle_rad", slip_angle_rad);
+    ar("slipped_energy_J", slipped_energy_J);
+    ar("broken", broken);
+    ar("slipping", slipping);
+  }
 };
 
 void validate(const TorsionalCoupling& c);  // throws DriveError

@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace augur::machine {
+#include "machine/state_numbers.hpp"
 
-constexpr std::size_t kSaved = 15;
+namespace augur::machine {
 
 struct ShaftTrain::Impl {
   ShaftTrainParams p;
@@ -201,33 +201,44 @@ double ShaftTrain::step_at_speed(double dt, double target, double load_torque_Nm
   return Tm;
 }
 
-std::vector<double> ShaftTrain::save() const {
+ShaftTrainState ShaftTrain::state() const {
   const Impl& I = *impl_;
   const ShaftTrainEnergy& e = I.e;
-  return {I.q(Impl::kRotor), I.qd(Impl::kRotor), I.q(Impl::kScrew), I.qd(Impl::kScrew),
-          e.motor_work_J, e.load_work_J, e.gear_loss_J, e.bearing_loss_J, e.coupling_damping_loss_J, e.clutch_slip_loss_J,
-          I.lim.slip_angle_rad, I.lim.slipped_energy_J, I.lim.broken ? 1.0 : 0.0, I.lim.slipping ? 1.0 : 0.0, I.Tc_last};
+  ShaftTrainState s;
+  s.rotor_angle_rad = I.q(Impl::kRotor);
+  s.rotor_speed_rad_s = I.qd(Impl::kRotor);
+  s.screw_angle_rad = I.q(Impl::kScrew);
+  s.screw_speed_rad_s = I.qd(Impl::kScrew);
+  s.motor_work_J = e.motor_work_J;
+  s.load_work_J = e.load_work_J;
+  s.gear_loss_J = e.gear_loss_J;
+  s.bearing_loss_J = e.bearing_loss_J;
+  s.coupling_damping_loss_J = e.coupling_damping_loss_J;
+  s.clutch_slip_loss_J = e.clutch_slip_loss_J;
+  s.limiter = I.lim;
+  s.coupling_torque_Nm = I.Tc_last;
+  return s;
 }
 
-void ShaftTrain::load(const std::vector<double>& v) {
-  if (v.size() != kSaved) throw std::invalid_argument("drive-train state: expected 15 numbers, got " + std::to_string(v.size()));
+void ShaftTrain::set_state(const ShaftTrainState& s) {
   Impl& I = *impl_;
-  I.body->setJointPos(Impl::kRotor, v[0]);
-  I.body->setJointVel(Impl::kRotor, v[1]);
-  I.body->setJointPos(Impl::kScrew, v[2]);
-  I.body->setJointVel(Impl::kScrew, v[3]);
-  I.e.motor_work_J = v[4];
-  I.e.load_work_J = v[5];
-  I.e.gear_loss_J = v[6];
-  I.e.bearing_loss_J = v[7];
-  I.e.coupling_damping_loss_J = v[8];
-  I.e.clutch_slip_loss_J = v[9];
-  I.lim.slip_angle_rad = v[10];
-  I.lim.slipped_energy_J = v[11];
-  I.lim.broken = v[12] != 0;
-  I.lim.slipping = v[13] != 0;
-  I.Tc_last = v[14];
+  I.body->setJointPos(Impl::kRotor, s.rotor_angle_rad);
+  I.body->setJointVel(Impl::kRotor, s.rotor_speed_rad_s);
+  I.body->setJointPos(Impl::kScrew, s.screw_angle_rad);
+  I.body->setJointVel(Impl::kScrew, s.screw_speed_rad_s);
+  I.e.motor_work_J = s.motor_work_J;
+  I.e.load_work_J = s.load_work_J;
+  I.e.gear_loss_J = s.gear_loss_J;
+  I.e.bearing_loss_J = s.bearing_loss_J;
+  I.e.coupling_damping_loss_J = s.coupling_damping_loss_J;
+  I.e.clutch_slip_loss_J = s.clutch_slip_loss_J;
+  I.lim = s.limiter;
+  I.Tc_last = s.coupling_torque_Nm;
 }
+
+std::vector<double> ShaftTrain::save() const { return to_numbers(state()); }
+
+void ShaftTrain::load(const std::vector<double>& v) { set_state(from_numbers<ShaftTrainState>(v, "drive-train state")); }
 
 void ShaftTrain::set_speed(double w) {
   impl_->body->setJointVel(Impl::kScrew, w);

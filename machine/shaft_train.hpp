@@ -65,6 +65,34 @@ struct ShaftTrainEnergy {
   double coupling_elastic_J = 0;  // now
 };
 
+// Everything of the train that evolves (checkpoints), listed once in visit():
+// the joints, the energy integrals (ShaftTrainEnergy less its two terms of now,
+// which follow from the joints), the limiter and the last coupling torque.
+struct ShaftTrainState {
+  double rotor_angle_rad = 0, rotor_speed_rad_s = 0;
+  double screw_angle_rad = 0, screw_speed_rad_s = 0;
+  double motor_work_J = 0, load_work_J = 0, gear_loss_J = 0, bearing_loss_J = 0;
+  double coupling_damping_loss_J = 0, clutch_slip_loss_J = 0;
+  TorqueLimiterState limiter;
+  double coupling_torque_Nm = 0;  // T_c of the last step
+
+  template <class Archive>
+  void visit(Archive& ar) {
+    ar("rotor_angle_rad", rotor_angle_rad);
+    ar("rotor_speed_rad_s", rotor_speed_rad_s);
+    ar("screw_angle_rad", screw_angle_rad);
+    ar("screw_speed_rad_s", screw_speed_rad_s);
+    ar("motor_work_J", motor_work_J);
+    ar("load_work_J", load_work_J);
+    ar("gear_loss_J", gear_loss_J);
+    ar("bearing_loss_J", bearing_loss_J);
+    ar("coupling_damping_loss_J", coupling_damping_loss_J);
+    ar("clutch_slip_loss_J", clutch_slip_loss_J);
+    limiter.visit(ar);
+    ar("coupling_torque_Nm", coupling_torque_Nm);
+  }
+};
+
 class ShaftTrain {
  public:
   explicit ShaftTrain(const ShaftTrainParams& p);  // throws std::invalid_argument on bad parameters
@@ -81,7 +109,10 @@ class ShaftTrain {
   // Sets both speeds consistently (screw speed omega_s, rotor N omega_s), coupling relaxed.
   void set_speed(double screw_omega_rad_s);
 
-  // Everything that evolves, as numbers (checkpoints): joint angles and speeds, energy integrals.
+  // Everything that evolves (checkpoints): joint angles and speeds, energy integrals, limiter.
+  ShaftTrainState state() const;
+  void set_state(const ShaftTrainState& s);
+  // The same as numbers, in ShaftTrainState::visit order (machine/state_numbers.hpp).
   std::vector<double> save() const;
   void load(const std::vector<double>& v);  // throws std::invalid_argument on a wrong size
 
