@@ -34,20 +34,25 @@ struct Particles {
   std::size_t size() const { return id.size(); }
 
   template <class F>
-  void for_each_field(F&& fn) {
-    fn("id", id);
-    fn("material", material);
-    fn("radius", radius);
-    fn("mass", mass);
-    fn("inv_mass", inv_mass);
-    fn("inv_inertia", inv_inertia);
-    fn("position", x);
-    fn("velocity", v);
-    fn("angular_velocity", omega);
-    fn("force", f);
-    fn("torque", torque);
-    fn("x_build", x_build);
-    fn("build_slot", build_slot);
+  void for_each_field(F&& fn) { each_field(*this, fn); }
+  template <class F>
+  void for_each_field(F&& fn) const { each_field(*this, fn); }
+  // the one list, for a mutable or a const Particles
+  template <class Self, class F>
+  static void each_field(Self& p, F& fn) {
+    fn("id", p.id);
+    fn("material", p.material);
+    fn("radius", p.radius);
+    fn("mass", p.mass);
+    fn("inv_mass", p.inv_mass);
+    fn("inv_inertia", p.inv_inertia);
+    fn("position", p.x);
+    fn("velocity", p.v);
+    fn("angular_velocity", p.omega);
+    fn("force", p.f);
+    fn("torque", p.torque);
+    fn("x_build", p.x_build);
+    fn("build_slot", p.build_slot);
   }
 
   // Appends one particle at rest; returns its index.

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "dem/contact/registry.hpp"
+#include "dem/state_visit.hpp"
 
 namespace augur::dem {
 
@@ -300,58 +301,7 @@ void Simulation::restore(State s) {
   partition_threads();
 }
 
-namespace {
-struct Hasher {
-  std::uint64_t h = 1469598103934665603ULL;
-  void bytes(const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t k = 0; k < n; ++k) {
-      h ^= c[k];
-      h *= 1099511628211ULL;
-    }
-  }
-  template <class T>
-  void vec(const std::vector<T>& v) {
-    const std::uint64_t n = v.size();
-    bytes(&n, sizeof n);
-    if (!v.empty()) bytes(v.data(), v.size() * sizeof(T));
-  }
-  template <class T>
-  void pod(const T& x) { bytes(&x, sizeof x); }
-};
-}  // namespace
-
-std::uint64_t Simulation::state_hash() const {
-  Hasher H;
-  H.pod(state_.time_s);
-  H.pod(state_.step);
-  const_cast<Particles&>(state_.particles).for_each_field([&](const char*, const auto& f) { H.vec(f); });
-  H.vec(state_.pairs.offset);
-  H.vec(state_.pairs.j);
-  H.vec(state_.pairs.xi);
-  H.vec(state_.pairs.m_roll);
-  H.vec(state_.wall_contacts.offset);
-  H.vec(state_.wall_contacts.wall);
-  H.vec(state_.wall_contacts.feature);
-  H.vec(state_.wall_contacts.active);
-  H.vec(state_.wall_contacts.xi);
-  H.vec(state_.wall_contacts.m_roll);
-  for (const auto& w : state_.walls) {
-    H.pod(w.X_WB);
-    H.pod(w.v_WBo);
-    H.pod(w.w_WB);
-  }
-  H.pod(state_.ledger.inserted_kg);
-  H.pod(state_.ledger.discharged_kg);
-  H.pod(state_.ledger.lost_kg);
-  const EnergyLedger& E = state_.energy;
-  for (double x : {E.pair_normal_J, E.pair_tangential_J, E.pair_rolling_J, E.wall_normal_J, E.wall_tangential_J,
-                   E.wall_rolling_J, E.inserted_J, E.discharged_J, E.lost_J})
-    H.pod(x);
-  H.vec(E.wall_work_J);
-  H.pod(state_.rng.state());
-  H.pod(state_.next_id);
-  return H.h;
-}
+// FNV-1a of the state's checkpoint bytes (dem/state_visit.hpp)
+std::uint64_t Simulation::state_hash() const { return dem::state_hash(state_); }
 
 }  // namespace augur::dem

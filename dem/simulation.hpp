@@ -73,7 +73,7 @@ class Simulation {
   double particle_mass_kg() const;
   // Replaces the state (checkpoint restart); lists and forces are taken as saved.
   void restore(State s);
-  // Hash of every state field that affects the future (bitwise determinism checks).
+  // Hash of the whole state, as the checkpoint holds it (dem/state_visit.hpp; bitwise determinism checks).
   std::uint64_t state_hash() const;
 
  private:
