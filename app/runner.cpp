@@ -98,7 +98,7 @@ class Runner {
 
   int resume() {
     std::vector<double> extra;
-    const dem::State s = read_checkpoint((dir_ / "checkpoint.bin").string(), &extra);
+    const dem::State s = read_checkpoint((dir_ / "checkpoint.bin").string(), &extra, scenario_fingerprint(sc_.text));
     sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
     make_machine();
     sim_->set_threads(opt_.threads);
@@ -385,7 +385,7 @@ class Runner {
 
   void checkpoint() {
     out_->flush();
-    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra_state());
+    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra_state(), scenario_fingerprint(sc_.text));
     io::write_json(dir_ / "checkpoint.json",
                    io::JsonValue::Object{{"step", sim_->state().step},
                                          {"time_s", sim_->state().time_s},
