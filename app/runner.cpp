@@ -91,7 +91,7 @@ class Runner {
   // the series and the summary's windows start there.
   Result start_from(const fs::path& from) {
     claim(RunFolder::Use::fresh);
-    const dem::State& s = restore((from / "checkpoint.bin").string());
+    const dem::State& s = restore((from / "checkpoint.bin").string(), 0);
     for (const std::int32_t m : s.particles.material)
       if (m >= sc_.model.materials.size())
         throw ScenarioError(sc_.path + ": the checkpoint in " + from.string() + " has particles of material " + std::to_string(m) +
@@ -110,7 +110,7 @@ class Runner {
   // The run in dir_ continued from its checkpoint (augur run --resume).
   Result resume() {
     claim(RunFolder::Use::resume);
-    const dem::State& s = restore((dir_ / "checkpoint.bin").string());
+    const dem::State& s = restore((dir_ / "checkpoint.bin").string(), scenario_fingerprint(sc_.text));
     make_columns();
     out_.emplace(io::RunOutput::reopen(dir_, s.step, {sc_.text, sc_.seed, ctl_.threads}, column_names(), kOutput));
     // the rows before the checkpoint: the summary's means and the energy balance start at the first
@@ -140,9 +140,10 @@ class Runner {
   }
 
   // The solver, the machine and the runner's own memory from a checkpoint file.
-  const dem::State& restore(const std::string& file) {
+  // fingerprint: the scenario the checkpoint must be of (0: any, a changed scenario from a saved state)
+  const dem::State& restore(const std::string& file, std::uint64_t fingerprint) {
     std::vector<double> extra;
-    const dem::State s = read_checkpoint(file, &extra);
+    const dem::State s = read_checkpoint(file, &extra, fingerprint);
     sim_ = std::make_unique<dem::Simulation>(sc_.model, sc_.seed);
     make_machine();
     sim_->set_threads(ctl_.threads);
@@ -446,7 +447,7 @@ class Runner {
   void checkpoint() {
     if (!out_) return;
     out_->flush();
-    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra_state());
+    write_checkpoint((dir_ / "checkpoint.bin").string(), sim_->state(), extra_state(), scenario_fingerprint(sc_.text));
     io::write_json(dir_ / "checkpoint.json",
                    io::JsonValue::Object{{"step", sim_->state().step},
                                          {"time_s", sim_->state().time_s},
