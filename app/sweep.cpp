@@ -20,6 +20,8 @@
 #include <thread>
 
 #include "app/case.hpp"
+#include "app/checkpoint.hpp"
+#include "app/run_folder.hpp"
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "app/signals.hpp"
@@ -31,7 +33,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kSweepHelp = R"(usage: augur sweep SCENARIO.yaml --vary KEY=a:b:step [--vary KEY2=v1,v2,...]
-                   [--out DIR] [--jobs N] [--set key=value ...] [--reuse] [--no-plots]
+                   [--out DIR] [--jobs N] [--set key=value ...] [--reuse | --overwrite] [--no-plots]
 
 Runs the cartesian product of the --vary values in this process, each case as
   augur run SCENARIO --set KEY=VALUE ... --threads 1 --quiet --out DIR/case_NNN
@@ -49,7 +51,9 @@ flow, status) and DIR/mass_flow_vs_speed.png, DIR/power_vs_speed.png
   --jobs N    cases run at once (default: the number of cores)
   --set k=v   an override for every case
   --reuse     keep the cases of DIR whose summary.json says completed with the same
-              overrides (DIR/case_NNN/sweep_case.txt) instead of running them again
+              scenario file and overrides (DIR/case_NNN/sweep_case.txt) instead of running them again
+  --overwrite run every case again in a DIR that holds an earlier sweep (without --reuse or
+              --overwrite a DIR that is not empty is refused; one sweep at a time writes a DIR)
   --no-plots  skip the plotting script
 
 Every case is validated before the first starts.  Ctrl-C or SIGTERM: the running cases stop
@@ -97,10 +101,13 @@ struct SweepCase {
   std::optional<Summary> summary;   // of a case run in this invocation
 };
 
-// What a case runs: the scenario and its overrides, one a line (DIR/case_NNN/sweep_case.txt).
-std::string case_identity(const std::string& scenario, const std::vector<std::string>& sets,
+// What a case runs: the scenario file (its name and a fingerprint of its text, so that an edited
+// file is run again) and its overrides, one a line (DIR/case_NNN/sweep_case.txt).
+std::string case_identity(const std::string& scenario, const std::string& file_text, const std::vector<std::string>& sets,
                           const std::vector<SweepAxis>& axes, const SweepCase& c) {
-  std::string id = scenario + "\n";
+  char fp[40];
+  std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(scenario_fingerprint(file_text)));
+  std::string id = scenario + "\nfile fingerprint " + fp + "\n";
   for (const std::string& s : sets) id += s + "\n";
   for (std::size_t a = 0; a < axes.size(); ++a) id += axes[a].resolved + "=" + c.values[a] + "\n";
   return id;
@@ -314,7 +321,7 @@ int sweep_command(const std::vector<std::string>& a) {
   std::string scenario, out;
   std::vector<std::string> sets, vary;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  bool plots = true, reuse = false;
+  bool plots = true, reuse = false, overwrite = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     auto value = [&]() -> std::string {
       if (i + 1 >= a.size()) bad(a[i], "needs a value (see augur sweep --help)");
@@ -337,6 +344,8 @@ int sweep_command(const std::vector<std::string>& a) {
       jobs = static_cast<int>(x);
     } else if (a[i] == "--reuse") {
       reuse = true;
+    } else if (a[i] == "--overwrite") {
+      overwrite = true;
     } else if (a[i] == "--no-plots") {
       plots = false;
     } else if (a[i].rfind("--", 0) == 0) {
@@ -395,7 +404,16 @@ int sweep_command(const std::vector<std::string>& a) {
     }
   }
   const fs::path dir = out.empty() ? fs::path("runs") / ("sweep_" + name) : fs::path(out);
-  fs::create_directories(dir);
+  // one sweep at a time in a folder, and an earlier sweep there is kept (--reuse) or replaced (--overwrite), never mixed in
+  std::error_code ec;
+  if (!reuse && !overwrite && fs::exists(dir, ec))
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n == "sweep.csv" || n == "sweep.json" || n.rfind("case_", 0) == 0)
+        throw ScenarioError(dir.string() + ": the folder holds an earlier sweep (" + n +
+                            "); give --reuse to keep its finished cases, --overwrite to run every case again, or another --out");
+    }
+  const RunFolder folder_lock(dir, RunFolder::Use::resume);
   char buf[32];
   for (std::size_t k = 0; k < total; ++k) {
     std::snprintf(buf, sizeof buf, "case_%03zu", k);
@@ -418,7 +436,7 @@ int sweep_command(const std::vector<std::string>& a) {
         std::lock_guard lock(mu);
         if (stopping() || next >= total) return;
         c = &cases[next++];
-        if (reuse && finished_before(case_identity(scenario, sets, axes, *c), *c)) {
+        if (reuse && finished_before(case_identity(scenario, text.str(), sets, axes, *c), *c)) {
           c->exit_code = kExitOk;
           ++done;
           std::fprintf(stderr, "augur sweep: %zu/%zu %s: kept (--reuse)\n", done, total, c->dir.filename().c_str());
@@ -426,7 +444,7 @@ int sweep_command(const std::vector<std::string>& a) {
         }
       }
       fs::create_directories(c->dir);
-      std::ofstream(c->dir / "sweep_case.txt") << case_identity(scenario, sets, axes, *c);
+      std::ofstream(c->dir / "sweep_case.txt") << case_identity(scenario, text.str(), sets, axes, *c);
       std::vector<std::string> all = sets;
       for (std::size_t j = 0; j < axes.size(); ++j) all.push_back(axes[j].resolved + "=" + c->values[j]);
       // the case's messages go to its log.txt

@@ -215,3 +215,24 @@ TEST(Check, RefusesWhatRunRefuses) {
   EXPECT_EQ(augur(d, "check " + (d / "ok.yaml").string()), 0);
   EXPECT_NE(slurp(d / "out.txt").find("valid; the fills place 300 particles"), std::string::npos) << slurp(d / "out.txt");
 }
+
+// A sweep folder holds one sweep: a second sweep into it is refused unless it keeps (--reuse)
+// or replaces (--overwrite) the first; --reuse runs again a case whose scenario file changed (items 1, 5).
+TEST(OutputFolder, ASweepIsKeptOrReplacedNeverMixedIn) {
+  const fs::path d = scratch("sweep");
+  std::ofstream(d / "small.yaml") << kSmall;
+  const std::string sweep = "sweep " + (d / "small.yaml").string() + " --vary seed=1,2 --jobs 2 --no-plots --out " + (d / "s").string();
+  ASSERT_EQ(augur(d, sweep), 0) << slurp(d / "out.txt");
+  EXPECT_EQ(augur(d, sweep), 2);
+  EXPECT_NE(slurp(d / "out.txt").find("the folder holds an earlier sweep"), std::string::npos) << slurp(d / "out.txt");
+  ASSERT_EQ(augur(d, sweep + " --reuse"), 0);
+  EXPECT_NE(slurp(d / "out.txt").find("2/2 case_001: kept (--reuse)"), std::string::npos) << slurp(d / "out.txt");
+  // the scenario file edited: its cases run again
+  std::string edited = kSmall;
+  edited.replace(edited.find("count: 300"), 10, "count: 200");
+  std::ofstream(d / "small.yaml") << edited;
+  ASSERT_EQ(augur(d, sweep + " --reuse"), 0);
+  EXPECT_EQ(slurp(d / "out.txt").find("kept (--reuse)"), std::string::npos) << slurp(d / "out.txt");
+  EXPECT_NE(slurp(d / "s" / "sweep.csv").find(",200,"), std::string::npos) << slurp(d / "s" / "sweep.csv");
+  ASSERT_EQ(augur(d, sweep + " --overwrite"), 0) << slurp(d / "out.txt");
+}
