@@ -228,6 +228,22 @@ void validate(const InductionNameplate& np) {
     os << "expected above P/(sqrt3 V) = " << I_min << " A: efficiency x power factor would exceed 1";
     bad_drive_data(kPart, "I_rated_A", np.I_rated_A, os.str());
   }
+  // efficiency x power factor, given or implied by the current: below 0.1 no motor runs (the smallest
+  // fractional-horsepower induction motors reach about 0.15); such a nameplate has a unit or a figure wrong
+  constexpr double kLeastEtaCosPhi = 0.1;
+  if (np.I_rated_A > 0 && np.P_rated_W / (kSqrt3 * np.V_line_V * np.I_rated_A) < kLeastEtaCosPhi) {
+    std::ostringstream os;
+    os << "implies efficiency x power factor = P/(sqrt3 V I) = " << np.P_rated_W / (kSqrt3 * np.V_line_V * np.I_rated_A)
+       << ", below " << kLeastEtaCosPhi << " (the smallest motors reach about 0.15): expected a rated current below "
+       << np.P_rated_W / (kSqrt3 * np.V_line_V * kLeastEtaCosPhi) << " A (check the units and that V is the line voltage)";
+    bad_drive_data(kPart, "I_rated_A", np.I_rated_A, os.str());
+  }
+  if (np.efficiency > 0 && np.power_factor > 0 && np.efficiency * np.power_factor < kLeastEtaCosPhi) {
+    std::ostringstream os;
+    os << "efficiency x power factor = " << np.efficiency * np.power_factor << ", below " << kLeastEtaCosPhi
+       << " (the smallest motors reach about 0.15): expected the rated efficiency as a fraction (0.55, not 0.0055)";
+    bad_drive_data(kPart, "efficiency", np.efficiency, os.str());
+  }
   if (np.I_rated_A > 0 && np.efficiency > 0 && np.power_factor > 0) {
     const double I = np.P_rated_W / (kSqrt3 * np.V_line_V * np.efficiency * np.power_factor);
     if (std::abs(I / np.I_rated_A - 1) > 0.02) {

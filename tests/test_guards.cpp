@@ -236,3 +236,21 @@ TEST(OutputFolder, ASweepIsKeptOrReplacedNeverMixedIn) {
   EXPECT_NE(slurp(d / "s" / "sweep.csv").find(",200,"), std::string::npos) << slurp(d / "s" / "sweep.csv");
   ASSERT_EQ(augur(d, sweep + " --overwrite"), 0) << slurp(d / "out.txt");
 }
+
+// Impossible nameplates are refused with the key at fault (item 12): efficiency x power factor of
+// 1e-4, and 10 A for 15 W at 230 V.
+TEST(Messages, AnImpossibleNameplateIsRefused) {
+  const fs::path d = scratch("nameplate");
+  const std::string dol = std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_startup_dol.yaml";
+  EXPECT_EQ(augur(d, "check " + dol + " --set machine.drive.nameplate.efficiency=0.001 --set machine.drive.nameplate.power_factor=0.1"), 2);
+  EXPECT_NE(slurp(d / "out.txt").find("machine.drive.nameplate.efficiency: '0.001'; expected a consistent nameplate"), std::string::npos)
+      << slurp(d / "out.txt");
+  EXPECT_NE(slurp(d / "out.txt").find("below 0.1"), std::string::npos) << slurp(d / "out.txt");
+  EXPECT_EQ(augur(d, "check " + dol + " --set machine.drive.nameplate.rated_current_A=10 --set machine.drive.nameplate.power_factor=0.65"
+                                      " --set machine.drive.nameplate.efficiency=0.55"),
+            2);
+  EXPECT_NE(slurp(d / "out.txt").find("machine.drive.nameplate.rated_current_A: '10'; expected a consistent nameplate"),
+            std::string::npos)
+      << slurp(d / "out.txt");
+  EXPECT_EQ(augur(d, "check " + dol), 0) << slurp(d / "out.txt");
+}
