@@ -59,6 +59,7 @@ class Runner {
     for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)
       load_cells_.emplace_back(k < sc_.load_cell_tau_s.size() ? sc_.load_cell_tau_s[k] : kDefaultLoadCellTau_s);
     for (const dem::Wall& w : sc_.model.walls) reach_.push_back(w.reach(sc_.model.domain.lo, sc_.model.domain.hi));
+    for (const SensorSpec& s : sc_.sensors) sensors_.emplace_back(s, sc_.series_interval_s);
   }
 
   // A new run from the fills.
@@ -148,9 +149,11 @@ class Runner {
     make_machine();
     sim_->set_threads(ctl_.threads);
     sim_->restore(s);
-    // extra: the runner's row memory (1 + outlets), then the machine (15 + 8 + 13), then the load cells (2 per outlet)
+    // extra: the runner's row memory (1 + outlets), then the machine (15 + 8 + 13), the load cells (2 per outlet), the sensors
     const std::size_t nout = sc_.model.outlets.size(), nrun = 1 + nout, nmach = coupling_ ? 36 : 0;
-    if (extra.size() != nrun + nmach + 2 * nout)
+    std::size_t nsens = 0;
+    for (const Sensor& sn : sensors_) nsens += sn.state_size();
+    if (extra.size() != nrun + nmach + 2 * nout + nsens)
       throw ScenarioError(file + ": this checkpoint is of a scenario with other outlets or another machine; start from a "
                           "checkpoint of this scenario, or run it from its fills");
     last_row_time_s_ = extra[0];
@@ -163,6 +166,11 @@ class Runner {
     }
     const std::size_t c0 = nrun + nmach;
     for (std::size_t k = 0; k < nout; ++k) load_cells_[k].load(extra[c0 + 2 * k], extra[c0 + 2 * k + 1]);
+    std::size_t at = c0 + 2 * nout;
+    for (Sensor& sn : sensors_) {
+      sn.load(extra.data() + at);
+      at += sn.state_size();
+    }
     return sim_->state();
   }
 
@@ -266,7 +274,7 @@ class Runner {
   // row memory (last_row_time_s_, last_outlet_kg_, updated after the row).
   struct SeriesColumn {
     std::string name, unit;
-    std::function<double()> value;
+    std::function<double()> value;  // empty for a sensor column: record() reads it from its channel
   };
   struct RowContext {
     dem::Energies e;
@@ -362,6 +370,21 @@ class Runner {
       col_index_.emplace(c.name, col_names_.size());
       col_names_.push_back(c.name);
     }
+    // the sensors read columns of the same row, after them (record)
+    sensor_channel_.clear();
+    for (std::size_t k = 0; k < sensors_.size(); ++k) {
+      const auto it = col_index_.find(sensors_[k].spec().channel);
+      if (it == col_index_.end()) {
+        std::string names;
+        for (const std::string& n : col_names_) names += (names.empty() ? "" : ", ") + n;
+        throw ScenarioError(sc_.path + ":" + std::to_string(sc_.sensor_lines[k]) + ": sensors[" + std::to_string(k) +
+                            "].channel: '" + sensors_[k].spec().channel + "'; expected a column of the series: " + names);
+      }
+      sensor_channel_.push_back(it->second);
+      cols_.push_back({"sensor." + sensors_[k].spec().name, cols_[it->second].unit, nullptr});
+      col_index_.emplace(cols_.back().name, col_names_.size());
+      col_names_.push_back(cols_.back().name);
+    }
     table_.names = col_names_;
   }
 
@@ -388,7 +411,9 @@ class Runner {
     if (sc_.screw) row_.holdup = holdup(s.particles, sc_.screw->swept, sc_.bulk_density_kg_m3);
     std::vector<double> v;
     v.reserve(cols_.size());
-    for (const SeriesColumn& c : cols_) v.push_back(c.value());
+    for (const SeriesColumn& c : cols_)
+      if (c.value) v.push_back(c.value());
+    for (std::size_t k = 0; k < sensors_.size(); ++k) v.push_back(sensors_[k].read(v[sensor_channel_[k]], s.time_s - last_row_time_s_));
     // row memory
     last_outlet_kg_ = s.ledger.outlet_kg;
     last_row_time_s_ = s.time_s;
@@ -467,6 +492,10 @@ class Runner {
     }
     for (const LoadCell& lc : load_cells_) {
       const std::vector<double> y = lc.save();
+      extra.insert(extra.end(), y.begin(), y.end());
+    }
+    for (const Sensor& sn : sensors_) {
+      const std::vector<double> y = sn.save();
       extra.insert(extra.end(), y.begin(), y.end());
     }
     return extra;
@@ -766,6 +795,8 @@ class Runner {
   std::vector<double> last_outlet_kg_;
   double last_row_time_s_ = 0;
   std::vector<LoadCell> load_cells_;   // per outlet
+  std::vector<Sensor> sensors_;        // the scenario's sensors, and the column each reads
+  std::vector<std::size_t> sensor_channel_;
   std::vector<SeriesColumn> cols_;
   RowContext row_;
   io::SeriesTable table_;                  // every row of the run (after --resume: the kept ones too)

@@ -1447,6 +1447,29 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
                               "a ratio > 0 of the speed at which the Hertz contact time is 10 steps" + off, positive);
     h.finish();
   }
+
+  // sensors: observers of any series column (app/sensors.hpp Sensor)
+  {
+    std::set<std::string> taken;
+    for (Obj& o : root.list("sensors")) {
+      SensorSpec s;
+      s.name = o.str("name", "", true);
+      if (!valid_name(s.name)) o.fail("name", kNameRule);
+      if (!taken.insert(s.name).second) o.fail("name", "a sensor name not used before");
+      s.channel = o.str("channel", "", true);
+      s.tau_s = o.num("tau_s", 0.0, "a first-order filter time constant >= 0 (s; 0: none)", non_negative);
+      s.delay_s = o.num("delay_s", 0.0, "a delay >= 0 (s; whole series rows)", non_negative);
+      s.gain = o.num("gain", 1.0, "a finite gain", any);
+      s.offset = o.num("offset", 0.0, "a finite offset in the channel's unit", any);
+      s.noise_std = o.num("noise_std", 0.0, "a standard deviation >= 0 in the channel's unit", non_negative);
+      s.resolution = o.num("resolution", 0.0, "a quantisation step >= 0 in the channel's unit (0: none)", non_negative);
+      s.seed = static_cast<std::uint64_t>(o.integer("seed", static_cast<std::int64_t>(sc.seed * 1000 + sc.sensors.size() + 1), 0,
+                                                    std::numeric_limits<std::int64_t>::max()));
+      sc.sensor_lines.push_back(o.line());
+      o.finish();
+      sc.sensors.push_back(std::move(s));
+    }
+  }
   root.finish();
   // Scenario::params: the first reading of each key path
   std::set<std::string> seen;

@@ -94,6 +94,8 @@ struct Scenario {
   std::optional<ScrewSpec> screw;          // with a machine turning a screw
   BulkMaterial estimates;                  // the estimates: section (with a screw)
   HealthLimits health;                     // the health: section: when a run has gone wrong
+  std::vector<SensorSpec> sensors;         // the sensors: section (app/sensors.hpp)
+  std::vector<int> sensor_lines;           // source line of each (messages)
   std::vector<ScenarioParam> params;       // every scalar the loader read, in reading order
 };
 

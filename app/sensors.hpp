@@ -14,6 +14,8 @@
 // free annulus pi/4 (D^2 - d^2) L.
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem/particles.hpp"
@@ -56,5 +58,48 @@ struct Holdup {
 
 // Particles whose centre is inside c; bulk density per material index.
 Holdup holdup(const dem::Particles& p, const SweptCylinder& c, const std::vector<double>& bulk_density_kg_m3);
+
+}  // namespace augur::app
+
+namespace augur::app {
+
+// A sensor on any channel of the series (the scenario's `sensors:` list): at every series row
+//   reading = gain * lowpass(value(t - delay)) + offset + noise, then rounded to the resolution.
+// lowpass: first order, time constant tau, advanced by its exact solution with the input held
+// over the row interval (the reading starts at the first value: no start-up transient);
+// delay: whole rows (delay_s / series interval, rounded), the first value held before it;
+// noise: Gaussian, standard deviation noise_std in the channel's unit, from the sensor's own
+// random stream (seeded, checkpointed: a run with sensors is bitwise reproducible and resumable).
+struct SensorSpec {
+  std::string name;         // its column: sensor.NAME
+  std::string channel;      // the series column it reads
+  double tau_s = 0;         // 0: no filter
+  double delay_s = 0;
+  double gain = 1, offset = 0;
+  double noise_std = 0;     // 0: no noise
+  double resolution = 0;    // quantisation step of the reading (0: none)
+  std::uint64_t seed = 1;   // of its noise
+};
+
+class Sensor {
+ public:
+  Sensor(const SensorSpec& spec, double row_interval_s);
+  // the reading at a row of the series, the channel's value v and the time since the last row dt_s
+  double read(double v, double dt_s);
+  const SensorSpec& spec() const { return spec_; }
+  // state for checkpoints: state_size() numbers
+  std::size_t state_size() const { return 4 + delay_.size(); }
+  std::vector<double> save() const;
+  void load(const double* x);
+
+ private:
+  double gaussian();
+  SensorSpec spec_;
+  double y_ = 0;                 // filter output
+  bool started_ = false;
+  std::vector<double> delay_;    // the last delay-rows inputs, a ring
+  std::size_t head_ = 0;
+  std::uint64_t rng_ = 0;        // splitmix64 state
+};
 
 }  // namespace augur::app
