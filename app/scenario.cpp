@@ -1050,7 +1050,7 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
     d.finish();
   }
   // The staggered exchange holds the screw speed for K dt while the DEM steps
-  // (coupling/shaft_coupling.hpp): a torsional mode omega_c = sqrt(k (1/J_s + 1/(N^2 J_r)))
+  // (coupling/dem_shaft_exchange.hpp): a torsional mode omega_c = sqrt(k (1/J_s + 1/(N^2 J_r)))
   // sees it through a zero-order hold, with a phase lag omega_c K dt / 2 that feeds
   // energy into the mode.  omega_c K dt <= 0.2 keeps the lag below 0.1 rad (6 degrees)
   // and the held amplitude within 0.2 % (sinc(0.1)).  Bullet's own step is bounded apart

@@ -16,7 +16,7 @@
 #include "app/estimates.hpp"
 #include "app/health.hpp"
 #include "app/sensors.hpp"
-#include "coupling/shaft_coupling.hpp"
+#include "coupling/dem_shaft_exchange.hpp"
 #include "dem/model.hpp"
 #include "machine/drive.hpp"
 #include "machine/shaft_train.hpp"

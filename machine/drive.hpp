@@ -10,7 +10,7 @@
 //                step), the supply, current and powers; then advances the state over dt.
 //                Once a relay trips the supply is off (zero torque) for good (until reset).
 //
-// The mechanical parts (gearbox.hpp, friction.hpp, shaft_coupling.hpp) are separate calls:
+// The mechanical parts (gearbox.hpp, friction.hpp, torsional_coupling.hpp) are separate calls:
 // each loss and compliance is a separately parameterised part that can be switched off.
 // Quasi-static electrical models throughout (see each header); SI units in every name.
 // Documentation: docs/drives.md.
@@ -25,7 +25,7 @@
 #include "machine/induction_motor.hpp"
 #include "machine/nameplate.hpp"
 #include "machine/protection.hpp"
-#include "machine/shaft_coupling.hpp"
+#include "machine/torsional_coupling.hpp"
 #include "machine/speed_source.hpp"
 #include "machine/starter.hpp"
 

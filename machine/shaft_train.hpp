@@ -13,7 +13,7 @@
 // T_in is the gearbox input torque that delivers T_c at its output with its
 // load-dependent losses (machine/gearbox.hpp); friction is bearing and seal
 // friction (machine/friction.hpp); T_c passes a torque limiter (slip clutch
-// or shear pin, machine/shaft_coupling.hpp).
+// or shear pin, machine/torsional_coupling.hpp).
 // Rigid coupling (coupling.compliant = false): no torsional mode.  The joint is
 // the constraint omega_r = N omega_s; each step T_c is solved exactly from both
 // shafts' equations with the load-dependent gearbox loss (piecewise linear in
@@ -34,7 +34,7 @@
 
 #include "machine/friction.hpp"
 #include "machine/gearbox.hpp"
-#include "machine/shaft_coupling.hpp"
+#include "machine/torsional_coupling.hpp"
 
 namespace augur::machine {
 
@@ -42,7 +42,7 @@ struct ShaftTrainParams {
   double rotor_inertia_kg_m2 = 0.0131;   // motor rotor (the gearbox's reflected inertia is added)
   double screw_inertia_kg_m2 = 1.0;      // screw about its axis
   Gearbox gear;                          // ratio = motor speed / screw speed; losses (machine/gearbox.hpp)
-  TorsionalCoupling coupling{true, 1e4, 1.0};  // gearbox output to screw (machine/shaft_coupling.hpp); compliant = false: rigid
+  TorsionalCoupling coupling{true, 1e4, 1.0};  // gearbox output to screw (machine/torsional_coupling.hpp); compliant = false: rigid
   TorqueLimiter limiter;                 // slip clutch or shear pin in the coupling
   RotaryFriction rotor_bearing = no_friction(), screw_bearing = no_friction();  // machine/friction.hpp
 

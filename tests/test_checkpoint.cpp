@@ -24,7 +24,7 @@
 
 #include "app/checkpoint.hpp"
 #include "app/scenario.hpp"
-#include "coupling/shaft_coupling.hpp"
+#include "coupling/dem_shaft_exchange.hpp"
 #include "dem/simulation.hpp"
 #include "dem/state_visit.hpp"
 #include "machine/shaft_train.hpp"

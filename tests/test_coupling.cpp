@@ -1,4 +1,4 @@
-// Two-way coupling of the DEM and the Bullet drive train (coupling/shaft_coupling.hpp).
+// Two-way coupling of the DEM and the Bullet drive train (coupling/dem_shaft_exchange.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "coupling/shaft_coupling.hpp"
+#include "coupling/dem_shaft_exchange.hpp"
 #include "dem/simulation.hpp"
 #include "machine/shaft_train.hpp"
 

@@ -1,4 +1,4 @@
-#include "machine/shaft_coupling.hpp"
+#include "machine/torsional_coupling.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "coupling/shaft_coupling.hpp"
+#include "coupling/dem_shaft_exchange.hpp"
 
 #include <cmath>
 #include <stdexcept>
