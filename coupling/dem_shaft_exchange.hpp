@@ -9,10 +9,16 @@
 //      axis, T_k, is accumulated with velocity-Verlet weights (1/2 at both
 //      ends of the interval, 1 inside), so the impulse handed to Bullet is
 //      exactly the impulse the particles received: angular momentum of shaft
-//      plus particles is conserved to round-off at every exchange.
+//      plus particles is conserved to round-off at every exchange.  When a
+//      drive-train part needs the bearing load (ShaftTrain::uses_load_forces:
+//      a load-dependent bearing), the magnitudes of the wall force's axial
+//      part |F·a| and radial part |F − (F·a)a| are accumulated with the same
+//      weights (WallForceState; the force through the axis only: the moment
+//      across the axis, which a pair of bearings also carries, is not counted).
 //   3. At the end of the interval Bullet advances K dt with the mean load
-//      torque, in fixed sub-steps no longer than ShaftTrain::max_step_s(); the
-//      motor torque is re-evaluated every sub-step from the rotor speed.
+//      (torque, and those forces), in fixed sub-steps no longer than
+//      ShaftTrain::max_step_s(load); the motor torque is re-evaluated every
+//      sub-step from the rotor speed.
 //   4. The new omega_s goes to the wall for the next interval.
 // Stability: the lag of one interval acts on the DEM load like a delay; it is
 // harmless while K dt is far below the period of the shaft's torsional mode
@@ -69,6 +75,24 @@ struct ShaftCouplingState {
   }
 };
 
+// The wall force's interval sums, kept only when the train uses the load's forces
+// (ShaftTrain::uses_load_forces); save() appends them to ShaftCouplingState's numbers then.
+struct WallForceState {
+  double axial_impulse_Ns = 0, radial_impulse_Ns = 0;  // weighted sums of |F_a| dt, |F_r| dt over this interval
+  double last_axial_N = 0, last_radial_N = 0;          // of the previous DEM step
+  double axial_N = 0, radial_N = 0;                    // means over the last interval
+
+  template <class Archive>
+  void visit(Archive& ar) {
+    ar("axial_impulse_Ns", axial_impulse_Ns);
+    ar("radial_impulse_Ns", radial_impulse_Ns);
+    ar("last_axial_N", last_axial_N);
+    ar("last_radial_N", last_radial_N);
+    ar("axial_N", axial_N);
+    ar("radial_N", radial_N);
+  }
+};
+
 class ShaftCoupling {
  public:
   ShaftCoupling(dem::Simulation& sim, machine::ShaftTrain& train, const ShaftCouplingParams& p, Drive drive);
@@ -82,6 +106,10 @@ class ShaftCoupling {
   // mean torque of the particles on the screw about the axis over the last interval (N m)
   double load_torque_Nm() const { return st_.load_torque_Nm; }
   double motor_torque_Nm() const { return st_.motor_torque_Nm; }
+  // mean magnitudes of the wall force along and across the axis over the last interval (N;
+  // 0 unless the train uses them)
+  double axial_force_N() const { return force_.axial_N; }
+  double radial_force_N() const { return force_.radial_N; }
   // work the particles did on the screw so far, from the DEM side (J)
   double dem_work_on_screw_J() const { return st_.dem_work_J; }
   // Energy the staggered exchange lost (> 0) or made (< 0) so far (J): what the
@@ -95,12 +123,14 @@ class ShaftCoupling {
   // The coupling's own evolving numbers (checkpoints; the drive train saves its own).
   const ShaftCouplingState& state() const { return st_; }
   void set_state(const ShaftCouplingState& s) { st_ = s; }
-  // The same as numbers, in ShaftCouplingState::visit order (machine/state_numbers.hpp).
+  // The same as numbers, in ShaftCouplingState::visit order (machine/state_numbers.hpp),
+  // then WallForceState's when the train uses the load's forces.
   std::vector<double> save() const;
   void load(const std::vector<double>& v);  // throws std::invalid_argument on a wrong size
 
  private:
   double axial_torque() const;   // particles' torque on the wall about the axis, this step
+  void wall_force(double& axial_N, double& radial_N) const;  // magnitudes of their force on it, this step
   void exchange();
 
   dem::Simulation& sim_;
@@ -108,6 +138,8 @@ class ShaftCoupling {
   ShaftCouplingParams p_;
   Drive drive_;
   ShaftCouplingState st_;
+  bool forces_ = false;  // the train uses the load's forces
+  WallForceState force_;
 };
 
 }  // namespace augur::coupling

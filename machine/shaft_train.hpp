@@ -14,6 +14,12 @@
 // load-dependent losses (machine/gearbox.hpp); friction is bearing and seal
 // friction (machine/friction.hpp); T_c passes a torque limiter (slip clutch
 // or shear pin, machine/torsional_coupling.hpp).
+// Parts (ShaftTrainParams::parts, machine/parts.hpp): each adds its torque on
+// the rotor and/or the screw to those above (evaluated at the start of the
+// step, like the friction) and books its own loss; a gear backlash opens a
+// dead band in the transmission (compliant: the spring and damper act beyond
+// it; rigid: free shafts inside it, a plastic impact at its end).  No parts:
+// the train as without them, bitwise.
 // Rigid coupling (coupling.compliant = false): no torsional mode.  The joint is
 // the constraint omega_r = N omega_s; each step T_c is solved exactly from both
 // shafts' equations with the load-dependent gearbox loss (piecewise linear in
@@ -34,6 +40,7 @@
 
 #include "machine/friction.hpp"
 #include "machine/gearbox.hpp"
+#include "machine/parts.hpp"
 #include "machine/torsional_coupling.hpp"
 
 namespace augur::machine {
@@ -45,6 +52,7 @@ struct ShaftTrainParams {
   TorsionalCoupling coupling{true, 1e4, 1.0};  // gearbox output to screw (machine/torsional_coupling.hpp); compliant = false: rigid
   TorqueLimiter limiter;                 // slip clutch or shear pin in the coupling
   RotaryFriction rotor_bearing = no_friction(), screw_bearing = no_friction();  // machine/friction.hpp
+  std::vector<Part> parts;               // plug-ins: seals, load-dependent bearings, drag, backlash (machine/parts.hpp)
 
   static RotaryFriction no_friction() {
     RotaryFriction f;
@@ -67,7 +75,9 @@ struct ShaftTrainEnergy {
 
 // Everything of the train that evolves (checkpoints), listed once in visit():
 // the joints, the energy integrals (ShaftTrainEnergy less its two terms of now,
-// which follow from the joints), the limiter and the last coupling torque.
+// which follow from the joints), the limiter, the last coupling torque, and
+// then each part's state in the order of ShaftTrainParams::parts (none: the
+// fields as without parts).
 struct ShaftTrainState {
   double rotor_angle_rad = 0, rotor_speed_rad_s = 0;
   double screw_angle_rad = 0, screw_speed_rad_s = 0;
@@ -75,6 +85,7 @@ struct ShaftTrainState {
   double coupling_damping_loss_J = 0, clutch_slip_loss_J = 0;
   TorqueLimiterState limiter;
   double coupling_torque_Nm = 0;  // T_c of the last step
+  std::vector<PartState> parts;   // one per ShaftTrainParams::parts, the same alternative
 
   template <class Archive>
   void visit(Archive& ar) {
@@ -90,6 +101,7 @@ struct ShaftTrainState {
     ar("clutch_slip_loss_J", clutch_slip_loss_J);
     limiter.visit(ar);
     ar("coupling_torque_Nm", coupling_torque_Nm);
+    for (PartState& p : parts) std::visit([&ar](auto& st) { st.visit(ar); }, p);
   }
 };
 
@@ -101,17 +113,22 @@ class ShaftTrain {
   ShaftTrain& operator=(ShaftTrain&&) noexcept;
 
   // Advances by dt (one Bullet step).  motor_torque_Nm acts on the rotor,
-  // load_torque_Nm on the screw about its axis (from the DEM).
-  void step(double dt, double motor_torque_Nm, double load_torque_Nm);
+  // the load on the screw: its torque about the axis (from the DEM) and, for
+  // the parts that need it, its forces (ShaftLoad).
+  void step(double dt, double motor_torque_Nm, const ShaftLoad& load);
+  void step(double dt, double motor_torque_Nm, double load_torque_Nm) { step(dt, motor_torque_Nm, ShaftLoad{load_torque_Nm}); }
   // Ideal speed source: applies the motor torque that brings the rotor to
   // rotor_speed_rad_s exactly at the end of the step; returns that torque.
-  double step_at_speed(double dt, double rotor_speed_rad_s, double load_torque_Nm);
+  double step_at_speed(double dt, double rotor_speed_rad_s, const ShaftLoad& load);
+  double step_at_speed(double dt, double rotor_speed_rad_s, double load_torque_Nm) {
+    return step_at_speed(dt, rotor_speed_rad_s, ShaftLoad{load_torque_Nm});
+  }
   // Sets both speeds consistently (screw speed omega_s, rotor N omega_s), coupling relaxed.
   void set_speed(double screw_omega_rad_s);
 
-  // Everything that evolves (checkpoints): joint angles and speeds, energy integrals, limiter.
+  // Everything that evolves (checkpoints): joint angles and speeds, energy integrals, limiter, parts.
   ShaftTrainState state() const;
-  void set_state(const ShaftTrainState& s);
+  void set_state(const ShaftTrainState& s);  // throws std::invalid_argument unless its parts are this train's
   // The same as numbers, in ShaftTrainState::visit order (machine/state_numbers.hpp).
   std::vector<double> save() const;
   void load(const std::vector<double>& v);  // throws std::invalid_argument on a wrong size
@@ -123,9 +140,18 @@ class ShaftTrain {
   double coupling_torque_Nm() const;     // T_c of the last step
   bool limiter_broken() const;           // shear pin broken
   double limiter_slip_rad() const;       // slip clutch: angle slipped so far
-  double max_step_s() const;
+  double max_step_s() const { return max_step_s(ShaftLoad{}); }
+  double max_step_s(const ShaftLoad& load) const;  // a load-dependent bearing's bound rises with the load
   const ShaftTrainParams& params() const;
   ShaftTrainEnergy energy() const;
+
+  // The parts (machine/parts.hpp): whether one reads the load's forces (the exchange then
+  // averages them over its interval), their time-series columns (each part's own, then its
+  // NAME.loss_J and, where it stores energy, NAME.stored_J), and their energy terms (those
+  // loss and stored channels: the energy balance takes the change of each).
+  bool uses_load_forces() const;
+  std::vector<Channel> channels() const;
+  std::vector<Channel> energy_terms() const;
 
  private:
   struct Impl;

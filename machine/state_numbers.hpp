@@ -50,16 +50,25 @@ std::vector<double> to_numbers(S s) {  // by value: visit() takes the fields mut
   return w.numbers;
 }
 
-// `what` names the state in the message of a wrong count: "drive-train state: expected 15 numbers, got 14"
+// Fills s from numbers; s gives the shape (a state whose fields depend on its contents, as
+// ShaftTrainState with one state per part).  `what` names the state in the message of a wrong
+// count: "drive-train state: expected 15 numbers, got 14"
 template <class S>
-S from_numbers(const std::vector<double>& v, const char* what) {
-  const std::size_t n = field_count<S>();
-  if (v.size() != n)
-    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(n) + " numbers, got " +
+void read_numbers(S& s, const std::vector<double>& v, const char* what) {
+  FieldCounter c;
+  s.visit(c);
+  if (v.size() != c.fields)
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(c.fields) + " numbers, got " +
                                 std::to_string(v.size()));
-  S s{};
   NumbersReader r{v};
   s.visit(r);
+}
+
+// A state of the default shape from numbers.
+template <class S>
+S from_numbers(const std::vector<double>& v, const char* what) {
+  S s{};
+  read_numbers(s, v, what);
   return s;
 }
 
