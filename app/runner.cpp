@@ -148,8 +148,11 @@ class Runner {
     make_machine();
     sim_->set_threads(ctl_.threads);
     sim_->restore(s);
-    // extra: the runner's row memory (1 + outlets), then the machine (15 + 8 + 13), then the load cells (2 per outlet)
-    const std::size_t nout = sc_.model.outlets.size(), nrun = 1 + nout, nmach = coupling_ ? 36 : 0;
+    // extra: the runner's row memory (1 + outlets), then the machine (train 15 + its parts', coupling 8 (+ 6 with
+    // the wall's forces), drive 13), then the load cells (2 per outlet)
+    const std::size_t nout = sc_.model.outlets.size(), nrun = 1 + nout;
+    const std::size_t ntrain = coupling_ ? train_->save().size() : 0, ncoup = coupling_ ? coupling_->save().size() : 0;
+    const std::size_t nmach = coupling_ ? ntrain + ncoup + 13 : 0;
     if (extra.size() != nrun + nmach + 2 * nout)
       throw ScenarioError(file + ": this checkpoint is of a scenario with other outlets or another machine; start from a "
                           "checkpoint of this scenario, or run it from its fills");
@@ -157,9 +160,10 @@ class Runner {
     last_outlet_kg_.assign(extra.begin() + 1, extra.begin() + static_cast<long>(nrun));
     if (coupling_) {
       const auto m = extra.begin() + static_cast<long>(nrun);
-      train_->load(std::vector<double>(m, m + 15));
-      coupling_->load(std::vector<double>(m + 15, m + 23));
-      load_drive(std::vector<double>(m + 23, m + 36));
+      const long nt = static_cast<long>(ntrain), nc = static_cast<long>(ncoup);
+      train_->load(std::vector<double>(m, m + nt));
+      coupling_->load(std::vector<double>(m + nt, m + nt + nc));
+      load_drive(std::vector<double>(m + nt + nc, m + nt + nc + 13));
     }
     const std::size_t c0 = nrun + nmach;
     for (std::size_t k = 0; k < nout; ++k) load_cells_[k].load(extra[c0 + 2 * k], extra[c0 + 2 * k + 1]);
@@ -342,6 +346,10 @@ class Runner {
         return en.coupling_damping_loss_J + en.clutch_slip_loss_J;
       });
       col("coupling_lag_J", "J", [this] { return coupling_->coupling_lag_J(); });
+      // the drive train's parts (machine/parts.hpp): each one's columns, its loss and stored energy among them
+      const std::vector<machine::Channel> parts = train_->channels();
+      for (std::size_t i = 0; i < parts.size(); ++i)
+        col(parts[i].name, parts[i].unit, [this, i] { return train_->channels()[i].value; });
     }
     if (sc_.screw) {
       const double annulus = sc_.screw->swept.annulus_volume_m3();
@@ -614,6 +622,7 @@ class Runner {
       term(false, "coupling_lag_J", coupling_->coupling_lag_J() - start("coupling_lag_J"));
       term(false, "drive_train_kinetic_change_J", en.kinetic_J - start("train_kinetic_J"));
       term(false, "coupling_spring_change_J", en.coupling_elastic_J - start("coupling_elastic_J"));
+      for (const machine::Channel& c : train_->energy_terms()) term(false, c.name, c.value - start(c.name));  // the parts'
     }
     double walls = 0;  // prescribed moving walls; the coupled wall's work is the drive train's
     for (std::size_t w = 0; w < sc_.model.walls.size(); ++w)

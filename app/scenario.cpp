@@ -703,6 +703,98 @@ machine::RotaryFriction read_bearing(Obj& parent, const std::string& key) {
   return b;
 }
 
+// --- drive-train parts (machine/parts.hpp), each off unless its section is given ---------------
+// A part's name is its section's path below machine: ("shaft.seal"): its channels are NAME.torque_Nm, ...
+
+std::string sci3(double x);
+
+std::string part_name(const Obj& parent, const std::string& key) {
+  std::string n = parent.key_path(key);
+  return n.rfind("machine.", 0) == 0 ? n.substr(8) : n;
+}
+
+// shaft.seal or drive.seal: {coulomb_Nm, breakaway_Nm, stribeck_speed_rad_s, viscous_Nm_s, smooth_rad_s, enabled}
+void read_seal(Obj& parent, machine::Shaft shaft, std::vector<machine::Part>& parts) {
+  if (!parent.has("seal")) return;
+  Obj o = parent.child("seal", true);
+  const bool on = o.boolean("enabled", true);
+  machine::ShaftSeal seal;
+  seal.name = part_name(parent, "seal");
+  seal.shaft = shaft;
+  machine::StribeckFriction& f = seal.friction;
+  f.coulomb_torque_Nm = o.num("coulomb_Nm", 0.0, "a sliding (Coulomb) friction torque >= 0 (N m)", non_negative);
+  f.breakaway_torque_Nm = o.num("breakaway_Nm", f.coulomb_torque_Nm,
+                                "a breakaway torque >= coulomb_Nm (N m; default coulomb_Nm: no Stribeck peak)", non_negative);
+  if (f.breakaway_torque_Nm < f.coulomb_torque_Nm)
+    o.fail("breakaway_Nm", "a breakaway torque >= coulomb_Nm = " + sci3(f.coulomb_torque_Nm) + " N m (the friction at rest is the larger)");
+  f.viscous_Nm_s_rad = o.num("viscous_Nm_s", 0.0, "a viscous coefficient >= 0 (N m s/rad)", non_negative);
+  f.regularisation_speed_rad_s = o.num("smooth_rad_s", 1e-3, "a regularisation speed > 0 (rad/s)", positive);
+  f.stribeck_speed_rad_s = o.num("stribeck_speed_rad_s", std::max(0.1, 10 * f.regularisation_speed_rad_s),
+                                 "a Stribeck speed > 0 (rad/s), at least 10 x smooth_rad_s", positive);
+  if (f.stribeck_speed_rad_s < 10 * f.regularisation_speed_rad_s)
+    o.fail("stribeck_speed_rad_s", "a Stribeck speed >= 10 x smooth_rad_s = " + sci3(10 * f.regularisation_speed_rad_s) +
+                                       " rad/s (the breakaway peak must be resolved; lower smooth_rad_s)");
+  if (!(f.breakaway_torque_Nm > 0 || f.viscous_Nm_s_rad > 0))
+    o.fail("breakaway_Nm", "a seal with some friction: coulomb_Nm, breakaway_Nm or viscous_Nm_s > 0 (or enabled: false)");
+  o.finish();
+  if (on) parts.push_back(seal);
+}
+
+// shaft.load_bearing: {friction_coefficient, bore_diameter_m, radial_factor, axial_factor, coulomb_Nm, viscous_Nm_s,
+// smooth_rad_s, enabled}: the SKF moment with the DEM's load on the shaft wall
+void read_load_bearing(Obj& parent, std::vector<machine::Part>& parts) {
+  if (!parent.has("load_bearing")) return;
+  Obj o = parent.child("load_bearing", true);
+  const bool on = o.boolean("enabled", true);
+  machine::LoadBearing b;
+  b.name = part_name(parent, "load_bearing");
+  machine::RotaryFriction& f = b.friction;
+  f.name = parent.key_path("load_bearing");
+  f.friction_coefficient = o.num("friction_coefficient", "a friction coefficient in (0, 1] (SKF: 0.001-0.005 for rolling bearings)",
+                                 [](double x) { return x > 0 && x <= 1; });
+  f.bore_diameter_m = o.num("bore_diameter_m", "the bearing's bore diameter > 0 (m)", positive);
+  b.radial_factor = o.num("radial_factor", 1.0, "a radial load factor X >= 0 (P = X F_r + Y F_a)", non_negative);
+  b.axial_factor = o.num("axial_factor", 1.0, "an axial load factor Y >= 0 (P = X F_r + Y F_a)", non_negative);
+  if (!(b.radial_factor > 0 || b.axial_factor > 0))
+    o.fail("radial_factor", "a load the bearing carries: radial_factor or axial_factor > 0");
+  f.coulomb_torque_Nm = o.num("coulomb_Nm", 0.0, "a load-independent friction torque >= 0 (N m)", non_negative);
+  f.viscous_Nm_s_rad = o.num("viscous_Nm_s", 0.0, "a viscous coefficient >= 0 (N m s/rad)", non_negative);
+  f.regularisation_speed_rad_s = o.num("smooth_rad_s", 1e-3, "a regularisation speed > 0 (rad/s)", positive);
+  f.coulomb_on = true;
+  f.viscous_on = f.viscous_Nm_s_rad > 0;
+  o.finish();
+  if (on) parts.push_back(b);
+}
+
+// shaft.drag or drive.drag: {linear_Nm_s, quadratic_Nm_s2, enabled}: T = -(c1 w + c2 w |w|)
+void read_drag(Obj& parent, machine::Shaft shaft, std::vector<machine::Part>& parts) {
+  if (!parent.has("drag")) return;
+  Obj o = parent.child("drag", true);
+  const bool on = o.boolean("enabled", true);
+  machine::FluidDrag d;
+  d.name = part_name(parent, "drag");
+  d.shaft = shaft;
+  d.law.linear_Nm_s_rad = o.num("linear_Nm_s", 0.0, "a linear drag coefficient c1 >= 0 (N m s/rad)", non_negative);
+  d.law.quadratic_Nm_s2_rad2 = o.num("quadratic_Nm_s2", 0.0, "a quadratic drag coefficient c2 >= 0 (N m s^2/rad^2)", non_negative);
+  if (!(d.law.linear_Nm_s_rad > 0 || d.law.quadratic_Nm_s2_rad2 > 0))
+    o.fail("linear_Nm_s", "a drag: linear_Nm_s or quadratic_Nm_s2 > 0 (or enabled: false)");
+  o.finish();
+  if (on) parts.push_back(d);
+}
+
+// coupling.backlash: {play_rad, enabled}: a dead band of 2 beta = play_rad at the gearbox output
+void read_backlash(Obj& parent, std::vector<machine::Part>& parts) {
+  if (!parent.has("backlash")) return;
+  Obj o = parent.child("backlash", true);
+  const bool on = o.boolean("enabled", true);
+  machine::GearBacklash g;
+  g.name = part_name(parent, "backlash");
+  g.play_rad = o.num("play_rad", "the dead band 2 beta in (0, 1] rad, at the gearbox output (screw side)",
+                     [](double x) { return x > 0 && x <= 1; });
+  o.finish();
+  if (on) parts.push_back(g);
+}
+
 
 // drive: {type: induction, nameplate: {...} | circuit: {...}, starter: {...}}
 void read_induction(Obj& d, MachineSpec& ms) {
@@ -969,6 +1061,9 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
       shaft_inertia_from_mesh(sh, m.walls[w], m.materials, ms);
     }
     ms.train.screw_bearing = read_bearing(sh, "bearing");
+    read_seal(sh, machine::Shaft::screw, ms.train.parts);
+    read_load_bearing(sh, ms.train.parts);
+    read_drag(sh, machine::Shaft::screw, ms.train.parts);
     sh.finish();
   }
   {
@@ -1011,12 +1106,15 @@ void read_machine(Obj& root, Scenario& sc, double rmin) {
       ms.train.limiter.limit_Nm = l.num("limit_Nm", "the slip or shear torque > 0 (N m)", positive);
       l.finish();
     }
+    read_backlash(c, ms.train.parts);
   }
   {
     Obj d = mo.child("drive", true);
     const std::string type = d.choice("type", "", {"speed", "induction", "dc"});
     ms.drive = type == "speed" ? DriveKind::speed : type == "induction" ? DriveKind::induction : DriveKind::dc;
     ms.train.rotor_bearing = read_bearing(d, "bearing");
+    read_seal(d, machine::Shaft::rotor, ms.train.parts);
+    read_drag(d, machine::Shaft::rotor, ms.train.parts);
     ms.start_s = d.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
     double rotor_J = 0;
     if (ms.drive == DriveKind::speed) {
