@@ -264,3 +264,62 @@ TEST(EnergyBalance, InductionMotorDrivenDrumClosesWithinOnePercent) {
   std::printf("energy balance: in %.6g J, residual %.3g (%.2e); DEM side residual %.3g of dissipation %.4g J\n", in,
               residual, residual / in, (work_in - dE - D) / D, D);
 }
+
+// The same balance with every drive-train part on (machine/parts.hpp): a Stribeck seal on the
+// drum's shaft and one on the motor, a load-dependent bearing loaded by the bed through the
+// exchange, linear + quadratic drag on both shafts, and a gear backlash in the torsional
+// coupling; then the backlash in a rigid coupling (its plastic impacts take energy).  Each
+// part's loss is a term of summary.json's energy_balance (out_J: NAME.loss_J), and the balance
+// closes within 1 % (measured 4.9e-4 of the input; the drive train alone closes to 1e-7 of
+// it).  The residual is the sum of two first-order errors each ~5e-4 of the input: the DEM
+// side's (above) and the motor's, whose electrical energy is a left-point sum over the
+// sub-steps against the train's mid-step powers; in the test above they happen to cancel
+// to 7e-6, with the parts' different start-up they do not.
+TEST(EnergyBalance, EveryDriveTrainPartOnClosesWithinOnePercent) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/drum.yaml";
+  const std::vector<std::string> base = {
+      "time.end_s=0.4", "fill[0].count=400", "output.snapshot_interval_s=0", "output.series_interval_s=0.002",
+      "output.energy_balance=true",
+      "machine.drive={type: induction, start_s: 0.0, circuit: {poles: 4, frequency_Hz: 50, voltage_V: 10, Rs_ohm: 20, "
+      "Rr_ohm: 20, Lls_H: 0.05, Llr_H: 0.05, Lm_H: 1, rotor_inertia_kg_m2: 2.0e-6}, starter: {type: direct, start_s: 0.0}, "
+      "seal: {coulomb_Nm: 2.0e-5, breakaway_Nm: 4.0e-5, stribeck_speed_rad_s: 2}, drag: {linear_Nm_s: 2.0e-8, quadratic_Nm_s2: 1.0e-10}}",
+      "machine.shaft.seal={coulomb_Nm: 0.003, breakaway_Nm: 0.006, stribeck_speed_rad_s: 0.3, viscous_Nm_s: 1.0e-4}",
+      "machine.shaft.load_bearing={friction_coefficient: 0.05, bore_diameter_m: 0.02}",
+      "machine.shaft.drag={linear_Nm_s: 2.0e-4, quadratic_Nm_s2: 1.0e-4}"};
+  const std::vector<std::string> parts = {"shaft.seal.loss_J", "shaft.load_bearing.loss_J", "shaft.drag.loss_J",
+                                          "coupling.backlash.loss_J", "drive.seal.loss_J", "drive.drag.loss_J"};
+  for (const char* coupling : {"{stiffness_Nm_rad: 20, damping_Nm_s_rad: 0.1, interval_steps: 10, backlash: {play_rad: 0.05}}",
+                               "{type: rigid, interval_steps: 10, backlash: {play_rad: 0.05}}"}) {
+    std::vector<std::string> sets = base;
+    sets.push_back(std::string("machine.coupling=") + coupling);
+    const augur::app::Scenario sc = augur::app::load_scenario(file, sets);
+    ASSERT_EQ(sc.machine->train.parts.size(), 6u);
+    const bool rigid = !sc.machine->train.coupling.compliant;
+    const auto dir = std::filesystem::temp_directory_path() / ("augur_test_energy_parts_" + std::to_string(::getpid()));
+    augur::app::RunOptions opt;
+    opt.progress = false;
+    opt.threads = 1;
+    opt.out_dir = dir.string();
+    opt.overwrite = true;
+    ASSERT_EQ(augur::app::run_scenario(sc, opt), 0);
+    const YAML::Node summary = YAML::LoadFile((dir / "summary.json").string());
+    std::filesystem::remove_all(dir);
+    const YAML::Node b = summary["energy_balance"], out = b["out_J"];
+    const double in = b["total_in_J"].as<double>(), residual = b["residual_J"].as<double>();
+    EXPECT_NEAR(summary["machine"]["shaft_speed_rpm"].as<double>(), 30, 0.5) << "the motor has started the drum";
+    double taken = 0;
+    for (const std::string& p : parts) {
+      ASSERT_TRUE(out[p].IsDefined()) << p;
+      const double v = out[p].as<double>();
+      if (p == "coupling.backlash.loss_J" && !rigid)
+        EXPECT_EQ(v, 0.0) << "torsional: the impact's loss is the coupling damper's";
+      else
+        EXPECT_GT(v, 0.0) << p << (rigid ? " (rigid)" : " (torsional)");
+      taken += v;
+    }
+    EXPECT_GT(taken, 0.05 * in) << "the parts take a share the balance resolves";
+    EXPECT_LT(std::fabs(residual), 0.01 * in) << "in " << in << " residual " << residual;
+    std::printf("energy balance, every part on (%s coupling): in %.6g J, parts %.4g J, residual %.3g (%.2e)\n",
+                rigid ? "rigid" : "torsional", in, taken, residual, residual / in);
+  }
+}
