@@ -47,7 +47,7 @@ std::string number_text(double x) {
 // The SI unit a key's suffix names (the suffixes of docs/scenario_format.md), longest first.
 std::string unit_of(const std::string& key) {
   static const std::pair<const char*, const char*> kSuffix[] = {
-      {"_Nm_s_rad", "N m s/rad"}, {"_Nm_rad", "N m/rad"}, {"_kg_m3", "kg/m^3"}, {"_kg_m2", "kg m^2"}, {"_kg_s", "kg/s"},
+      {"_Nm_s_rad", "N m s/rad"}, {"_Nm_s2", "N m s^2/rad^2"}, {"_Nm_s", "N m s/rad"}, {"_Nm_rad", "N m/rad"}, {"_kg_m3", "kg/m^3"}, {"_kg_m2", "kg m^2"}, {"_kg_s", "kg/s"},
       {"_rad_s", "rad/s"},        {"_m_s2", "m/s^2"},     {"_m_s", "m/s"},      {"_A2s", "A^2 s"},    {"_J_m2", "J/m^2"},
       {"_N_m", "N/m"},            {"_Nm", "N m"},         {"_rpm", "rev/min"},  {"_deg", "deg"},     {"_rad", "rad"},
       {"_kW", "kW"},              {"_Pa", "Pa"},          {"_ohm", "ohm"},      {"_Hz", "Hz"},       {"_kg", "kg"},
