@@ -10,7 +10,7 @@
 namespace augur::app {
 namespace {
 
-constexpr char kMagic[8] = {'A', 'U', 'G', 'C', 'K', 'P', 'T', '2'};
+constexpr char kMagic[8] = {'A', 'U', 'G', 'C', 'K', 'P', 'T', '3'};  // 3: the cohesion history
 
 // One traversal of every State field serves both directions.
 template <class IO>
@@ -22,12 +22,14 @@ void visit(IO& io, dem::State& s) {
   io.vec(s.pairs.j);
   io.vec(s.pairs.xi);
   io.vec(s.pairs.m_roll);
+  io.vec(s.pairs.cohesion);
   io.vec(s.wall_contacts.offset);
   io.vec(s.wall_contacts.wall);
   io.vec(s.wall_contacts.feature);
   io.vec(s.wall_contacts.active);
   io.vec(s.wall_contacts.xi);
   io.vec(s.wall_contacts.m_roll);
+  io.vec(s.wall_contacts.cohesion);
   io.vec(s.walls);
   dem::MassLedger& L = s.ledger;
   io.pod(L.inserted_kg);

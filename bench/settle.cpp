@@ -151,10 +151,10 @@ double bytes_of(const std::vector<T>& v) { return static_cast<double>(v.capacity
 double state_bytes(const dem::State& s) {
   double b = 0;
   const_cast<dem::Particles&>(s.particles).for_each_field([&](const char*, const auto& f) { b += bytes_of(f); });
-  b += bytes_of(s.pairs.offset) + bytes_of(s.pairs.j) + bytes_of(s.pairs.xi) + bytes_of(s.pairs.m_roll);
+  b += bytes_of(s.pairs.offset) + bytes_of(s.pairs.j) + bytes_of(s.pairs.xi) + bytes_of(s.pairs.m_roll) + bytes_of(s.pairs.cohesion);
   const dem::WallList& W = s.wall_contacts;
   b += bytes_of(W.offset) + bytes_of(W.wall) + bytes_of(W.feature) + bytes_of(W.active) + bytes_of(W.xi) +
-       bytes_of(W.m_roll);
+       bytes_of(W.m_roll) + bytes_of(W.cohesion);
   return b;
 }
 

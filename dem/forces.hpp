@@ -39,6 +39,7 @@ struct WallBatch {
   double m[kSize], inv_m[kSize], r[kSize], arm[kSize];
   double cx[kSize], cy[kSize], cz[kSize];        // centre (image): the torque about the wall's moment point
   Vec3 xi[kSize], m_roll[kSize];                 // history, copied in and out
+  double coh[kSize];                             // the cohesion piece's history (kCohesionHistory <= 1)
   double fx[kSize], fy[kSize], fz[kSize], tx[kSize], ty[kSize], tz[kSize];  // force on the particle, torque about its centre
   double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
   // the row whose sums are open across flushes
@@ -64,6 +65,7 @@ void evaluate_walls(WallBatch& __restrict bt, double dt) {
     ContactHistory h;
     if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
     if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
+    if constexpr (Law::kCohesionHistory > 0) h.cohesion = &bt.coh[c];
     const ContactForce cf = Law::eval(*bt.pc[c], k, dt, h);
     const Vec3 tc = bt.arm[c] * cross(cf.f_t, k.n) + cf.m_roll;  // torque about the centre
     bt.fx[c] = cf.force.x, bt.fy[c] = cf.force.y, bt.fz[c] = cf.force.z;
@@ -107,6 +109,7 @@ void flush_walls(WallBatch& bt, double dt, State& st, const Workspace& ws, Works
     th.max_overlap_ratio = std::max(th.max_overlap_ratio, bt.delta[c] / bt.r[c]);
     if constexpr (Law::kTangentialHistory) L.xi[bt.entry[c]] = bt.xi[c];
     if constexpr (Law::kRollingHistory) L.m_roll[bt.entry[c]] = bt.m_roll[c];
+    if constexpr (Law::kCohesionHistory > 0) L.cohesion[bt.entry[c]] = bt.coh[c];
   }
   bt.n = 0;
   if (close_row) close();
@@ -138,31 +141,38 @@ inline void wall_contact(const Model& model, State& st, const Workspace& ws, Wor
   bt.cx[q] = c.x, bt.cy[q] = c.y, bt.cz[q] = c.z;
   if constexpr (Law::kTangentialHistory) bt.xi[q] = L.xi[entry];
   if constexpr (Law::kRollingHistory) bt.m_roll[q] = L.m_roll[entry];
+  if constexpr (Law::kCohesionHistory > 0) bt.coh[q] = L.cohesion[entry];
 }
 
 inline void clear_history(WallList& L, std::size_t e) {
   if (!L.xi.empty()) L.xi[e] = {};
   if (!L.m_roll.empty()) L.m_roll[e] = {};
+  if (!L.cohesion.empty()) L.cohesion[e] = 0;
 }
 
 // A newly touching mesh entry inherits the history of an entry of the same
 // mesh that stopped touching this step: the contact slid onto a neighbouring
 // triangle of the same surface patch.
 inline void carry_patch_history(WallList& L, std::size_t k0, std::size_t k1, const std::uint8_t* accepted) {
-  if (L.xi.empty() && L.m_roll.empty()) return;
+  if (L.xi.empty() && L.m_roll.empty() && L.cohesion.empty()) return;
   for (std::size_t k = k0; k < k1; ++k) {
     if (!accepted[k - k0] || L.active[k]) continue;
     for (std::size_t q = k0; q < k1; ++q) {
       if (!L.active[q] || accepted[q - k0]) continue;
       if (!L.xi.empty()) { L.xi[k] = L.xi[q]; L.xi[q] = {}; }
       if (!L.m_roll.empty()) { L.m_roll[k] = L.m_roll[q]; L.m_roll[q] = {}; }
+      if (!L.cohesion.empty()) { L.cohesion[k] = L.cohesion[q]; L.cohesion[q] = 0; }
       L.active[q] = 0;
       break;
     }
   }
 }
 
-// The wall contacts of particle i: found, and queued in bt.
+// The wall contacts of particle i: found, and queued in bt.  A law whose
+// contacts hold in tension (Law::kTension) keeps a contact whose history says
+// it holds (the law breaks it beyond its reach); its mesh contacts are
+// resolved within the radius plus that reach, so that a contact in tension
+// carries its history onto the next triangle as one that touches does.
 template <class Law, bool kTally>
 void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::Chunk& th, Workspace::Member& me,
                  WallBatch& bt, std::size_t i) {
@@ -179,7 +189,9 @@ void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::
     const Vec3 c = P.x[i] + ws.image_shift[code >> kImageShift];
     if (w.kind != Wall::Kind::mesh) {
       const WallTouch touch = touch_analytic(w, wst, c);
-      if (touch.gap < R && touch.gap > -R) {
+      bool touching = touch.gap < R && touch.gap > -R;
+      if constexpr (Law::kTension) touching = (touch.gap < R || L.cohesion[k] > 0.0) && touch.gap > -R;
+      if (touching) {
         wall_contact<Law, kTally>(model, st, ws, th, bt, i, c, static_cast<std::size_t>(k), wi, wst, touch);
         L.active[k] = 1;
       } else if (L.active[k]) {
@@ -200,7 +212,8 @@ void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::
     const Vec3 c_B = wst.X_WB.to_body(c);
     // periodic translations of the domain, mesh frame (this step's): seams of a mesh spanning the period
     const Workspace::WallShifts& sh = ws.wall_shifts[wi];
-    resolve_mesh_contacts(*w.mesh, c_B, R, &L.feature[k], n, me.cps.data(), me.accepted.data(), sh.shift, sh.count);
+    const double radius = Law::kTension ? R + ws.contact_reach_m : R;
+    resolve_mesh_contacts(*w.mesh, c_B, radius, &L.feature[k], n, me.cps.data(), me.accepted.data(), sh.shift, sh.count);
     carry_patch_history(L, static_cast<std::size_t>(k), static_cast<std::size_t>(kend), me.accepted.data());
     for (int q = 0; q < n; ++q) {
       const std::size_t entry = static_cast<std::size_t>(k + q);
@@ -214,6 +227,15 @@ void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::
       const ClosestPoint& cp = me.cps[q];
       WallTouch touch;
       touch.gap = std::sqrt(cp.dist2);
+      if constexpr (Law::kTension) {
+        if (!(touch.gap < R || L.cohesion[entry] > 0.0)) {  // within the reach, but not holding
+          if (L.active[entry]) {
+            clear_history(L, entry);
+            L.active[entry] = 0;
+          }
+          continue;
+        }
+      }
       Vec3 n_B = c_B - cp.point;
       if (touch.gap > 0) {
         n_B *= 1.0 / touch.gap;
@@ -275,6 +297,7 @@ struct PairBatch {
   double vx[kSize], vy[kSize], vz[kSize];        // v_i - v_j
   double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
   Vec3 xi[kSize], m_roll[kSize];                 // history, copied in and out
+  double coh[kSize];                             // the cohesion piece's history (kCohesionHistory <= 1)
   // force on i, torques on i and j, overlap / min radius
   double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
   double ratio[kSize];
@@ -308,9 +331,11 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     kin.inv_delta = kin.delta > 0.0 ? mm * ms * q : 0.0;
     kin.r_eff = ri * rj / rsum;
     if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
+    if constexpr (Law::kNeedsRadiusSum) kin.inv_r_sum = 1.0 / rsum;
     ContactHistory h;
     if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
     if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
+    if constexpr (Law::kCohesionHistory > 0) h.cohesion = &bt.coh[c];
     const PairCoeffs& pc = kSingleMaterial ? pc0 : *bt.pc[c];
     const ContactForce cf = Law::eval(pc, kin, dt, h);
     const Vec3 ftxn = cross(cf.f_t, kin.n);
@@ -362,11 +387,12 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   const std::uint32_t* const partner = L.j.data();
   Vec3* const hist_xi = L.xi.data();
   Vec3* const hist_roll = L.m_roll.data();
+  double* const hist_coh = L.cohesion.data();
   const std::array<Vec3, 27> image_shift = ws.image_shift;
   Vec3* const side_f = th.f.data();  // side buffers of particles [th.lo, th.hi)
   Vec3* const side_t = th.t.data();
   const std::size_t side_lo = static_cast<std::size_t>(th.lo);
-  constexpr bool kHistory = Law::kTangentialHistory || Law::kRollingHistory;
+  constexpr bool kHistory = Law::kTangentialHistory || Law::kRollingHistory || Law::kCohesionHistory > 0;
   std::int64_t pair_contacts = 0;
   double max_overlap_ratio = 0;
   double d_n = 0, d_t = 0, d_r = 0;  // dissipated in pair contacts, summed in a fixed order
@@ -395,6 +421,7 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
       batch.wjx[c] = wj.x, batch.wjy[c] = wj.y, batch.wjz[c] = wj.z;
       if constexpr (Law::kTangentialHistory) batch.xi[c] = hist_xi[batch.k[c]];
       if constexpr (Law::kRollingHistory) batch.m_roll[c] = hist_roll[batch.k[c]];
+      if constexpr (Law::kCohesionHistory > 0) batch.coh[c] = hist_coh[batch.k[c]];
       if (!single_material) batch.pc[c] = &model.materials.pair(material[i], material[j]);
     }
     if (single_material) evaluate_pairs<Law, true, kTally>(batch, pc0, dt);
@@ -414,6 +441,7 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
       }
       if constexpr (Law::kTangentialHistory) hist_xi[batch.k[c]] = batch.xi[c];
       if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
+      if constexpr (Law::kCohesionHistory > 0) hist_coh[batch.k[c]] = batch.coh[c];
       max_overlap_ratio = std::max(max_overlap_ratio, batch.ratio[c]);
     }
     if constexpr (kTally) {
@@ -443,6 +471,7 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
     for (int c = 0; c < na; ++c) {
       if constexpr (Law::kTangentialHistory) hist_xi[batch.apart[c]] = {};
       if constexpr (Law::kRollingHistory) hist_roll[batch.apart[c]] = {};
+      if constexpr (Law::kCohesionHistory > 0) hist_coh[batch.apart[c]] = 0;
     }
     na = 0;
   };
@@ -457,7 +486,8 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
       const Vec3 d = xi - x[j] - image_shift[code >> kImageShift];
       const double rsum = ri + radius[j];
       const double r2 = norm2(d);
-      const bool apart = r2 >= rsum * rsum;
+      bool apart = r2 >= rsum * rsum;
+      if constexpr (Law::kTension) apart = apart && !(hist_coh[k] > 0.0);  // holding in tension (the law breaks it)
       // into both lists (the slot only); one count advances
       batch.i[nb] = static_cast<std::uint32_t>(i);
       batch.k[nb] = k;
@@ -576,9 +606,9 @@ double contact_energy(const Model& model, const State& st, const Workspace& ws) 
       const Vec3 d = P.x[i] - P.x[j] - ws.image_shift[code >> kImageShift];
       const double rsum = P.radius[i] + P.radius[j];
       const double r = norm(d);
-      if (r >= rsum) continue;
+      if (r >= rsum && !(Law::kTension && L.cohesion[k] > 0.0)) continue;
       const PairCoeffs& pc = model.materials.pair(P.material[i], P.material[j]);
-      u += Law::energy(pc, P.radius[i] * P.radius[j] / rsum, rsum - r, L.xi.empty() ? nullptr : &L.xi[k],
+      u += Law::energy(pc, P.radius[i] * P.radius[j] / rsum, 1.0 / rsum, rsum - r, L.xi.empty() ? nullptr : &L.xi[k],
                        L.m_roll.empty() ? nullptr : &L.m_roll[k]);
     }
     const WallList& W = st.wall_contacts;
@@ -596,13 +626,23 @@ double contact_energy(const Model& model, const State& st, const Workspace& ws) 
       } else {
         gap = touch_analytic(w, ws_w, c).gap;
       }
-      if (gap >= P.radius[i]) continue;
+      if (gap >= P.radius[i] && !(Law::kTension && W.cohesion[k] > 0.0)) continue;
       const PairCoeffs& pc = model.materials.pair(P.material[i], w.material);
-      u += Law::energy(pc, P.radius[i], P.radius[i] - gap, W.xi.empty() ? nullptr : &W.xi[k],
+      u += Law::energy(pc, P.radius[i], 0.0, P.radius[i] - gap, W.xi.empty() ? nullptr : &W.xi[k],
                        W.m_roll.empty() ? nullptr : &W.m_roll[k]);
     }
   }
   return u;
+}
+
+// How far beyond touching a contact of the law may hold in tension (m), for
+// particles up to r_max: the largest over the pairs of materials (R* <= r_max).
+template <class Law>
+double contact_reach(const MaterialTable& t, double r_max) {
+  double reach = 0;
+  for (int a = 0; a < t.size(); ++a)
+    for (int b = 0; b < t.size(); ++b) reach = std::max(reach, Law::Cohesion::reach(t.pair(a, b), r_max));
+  return reach;
 }
 
 }  // namespace augur::dem::detail

@@ -3,9 +3,12 @@
 //   1. periodic coordinates are wrapped into the box
 //   2. particles are binned into cells at least 2 R_max + skin wide and
 //      reordered by cell, so neighbours sit close in memory
-//   3. row i lists every j > i closer than R_i + R_j + skin (27-cell stencil,
-//      periodic images by shift code), and every wall triangle or analytic
-//      wall closer than R_i + skin
+//   3. row i lists every j > i closer than R_i + R_j + skin + reach (27-cell
+//      stencil, periodic images by shift code), and every wall triangle or
+//      analytic wall closer than R_i + skin + reach; reach is how far beyond
+//      touching a contact of the law may hold in tension (0 for most laws;
+//      JKR's break distance), so that a contact held at a negative overlap is
+//      always a candidate, and one found beyond R + reach cannot be held
 //   4. contact history moves from the old lists to the new by each particle's
 //      slot at the previous build (pair orientation flips flip the sign)
 #include <algorithm>
@@ -53,7 +56,6 @@ void Simulation::rebuild_lists() {
   Particles& P = state_.particles;
   const Domain& D = model_.domain;
   const std::size_t n = P.size();
-  const double skin = model_.skin_m;
   const Vec3 L = D.length();
 
   // 1. wrap periodic coordinates
@@ -76,6 +78,9 @@ void Simulation::rebuild_lists() {
       phi = cwise_max(phi, P.x[i]);
     }
   }
+  // the candidates' margin beyond touching: the skin, plus the law's reach in tension
+  ws_.contact_reach_m = contact_reach_(model_.materials, rmax);
+  const double skin = model_.skin_m + ws_.contact_reach_m;
   Grid g;
   double h = 2 * rmax + skin;
   for (;;) {
@@ -247,9 +252,12 @@ void Simulation::rebuild_lists() {
   const std::size_t npairs = NL.j.size(), nwe = WL.wall.size();
   NL.xi.assign(tangential_history_ ? npairs : 0, Vec3{});
   NL.m_roll.assign(rolling_history_ ? npairs : 0, Vec3{});
+  const std::size_t nc = static_cast<std::size_t>(cohesion_history_);
+  NL.cohesion.assign(nc * npairs, 0.0);
   WL.active.assign(nwe, 0);
   WL.xi.assign(tangential_history_ ? nwe : 0, Vec3{});
   WL.m_roll.assign(rolling_history_ ? nwe : 0, Vec3{});
+  WL.cohesion.assign(nc * nwe, 0.0);
 
   // 4. carry history over by the slots of the previous build
   const PairList& OL = ws_.old_pairs;
@@ -261,7 +269,7 @@ void Simulation::rebuild_lists() {
     for (std::size_t i = a; i < b; ++i) {
       const std::int32_t oi = P.build_slot[i];
       if (!have_old || oi < 0) continue;
-      if (tangential_history_ || rolling_history_) {
+      if (tangential_history_ || rolling_history_ || nc > 0) {
         for (std::int64_t k = NL.offset[i]; k < NL.offset[i + 1]; ++k) {
           const std::int32_t oj = P.build_slot[NL.j[k] & kIndexMask];
           if (oj < 0) continue;
@@ -274,6 +282,7 @@ void Simulation::rebuild_lists() {
           if (ok < 0) continue;
           if (tangential_history_) NL.xi[k] = sign * OL.xi[ok];
           if (rolling_history_) NL.m_roll[k] = sign * OL.m_roll[ok];
+          for (std::size_t q = 0; q < nc; ++q) NL.cohesion[nc * static_cast<std::size_t>(k) + q] = OL.cohesion[nc * static_cast<std::size_t>(ok) + q];
         }
       }
       // wall entries: same wall, image and triangle
@@ -284,6 +293,7 @@ void Simulation::rebuild_lists() {
           WL.active[k] = OW.active[q];
           if (tangential_history_) WL.xi[k] = OW.xi[q];
           if (rolling_history_) WL.m_roll[k] = OW.m_roll[q];
+          for (std::size_t c = 0; c < nc; ++c) WL.cohesion[nc * static_cast<std::size_t>(k) + c] = OW.cohesion[nc * static_cast<std::size_t>(q) + c];
         }
       }
     }

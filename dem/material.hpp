@@ -30,6 +30,8 @@ struct Interaction {
   double restitution = 0.5;         // normal coefficient of restitution e in (0, 1]
   double normal_stiffness_N_m = 0;  // Hooke normal law only: k_n
   double tangential_stiffness_N_m = 0;  // Hooke normal law only: k_t (0: 2/7 k_n)
+  double surface_energy_J_m2 = 0;           // cohesion jkr only: work of adhesion gamma (J/m^2)
+  double cohesion_energy_density_J_m3 = 0;  // cohesion sjkr only: k_c (J/m^3)
 };
 
 // What the contact laws read for a pair: derived once from Material and Interaction.
@@ -45,6 +47,10 @@ struct PairCoeffs {
   // sqrt(S_t / S_n) of each normal law, the tangential/normal dashpot ratio of
   // restitution damping (c ~ sqrt(S m*)): Hertz sqrt(4 G*/E*), Hooke sqrt(k_t/k_n)
   double damping_ratio_t_hertz = 0, damping_ratio_t_hooke = 0;
+  // cohesion (dem/contact/cohesion.hpp): sjkr pi k_c (Pa); jkr pi gamma (J/m^2), 2 pi gamma / E* = a0^3 / R*^2 (m),
+  // sqrt(8 pi gamma E*) (N/m^1.5), the pull-off force over R*, 3/2 pi gamma (N/m)
+  double cohesion_pi = 0;
+  double pi_gamma = 0, jkr_a0_cube_per_r2 = 0, jkr_adhesion = 0, jkr_pull_off_per_r = 0;
 };
 
 inline double damping_beta(double e) {
@@ -68,6 +74,12 @@ inline PairCoeffs combine(const Material& a, const Material& b, const Interactio
   c.kt = in.tangential_stiffness_N_m > 0 ? in.tangential_stiffness_N_m : 2.0 / 7.0 * in.normal_stiffness_N_m;
   c.damping_ratio_t_hertz = c.E_star > 0 ? std::sqrt(4.0 * c.G_star / c.E_star) : 0.0;
   c.damping_ratio_t_hooke = c.kn > 0 ? std::sqrt(c.kt / c.kn) : 0.0;
+  const double pi = std::numbers::pi, gamma = in.surface_energy_J_m2;
+  c.cohesion_pi = pi * in.cohesion_energy_density_J_m3;
+  c.pi_gamma = pi * gamma;
+  c.jkr_a0_cube_per_r2 = c.E_star > 0 ? 2 * pi * gamma / c.E_star : 0.0;
+  c.jkr_adhesion = std::sqrt(8 * pi * gamma * c.E_star);
+  c.jkr_pull_off_per_r = 1.5 * pi * gamma;
   return c;
 }
 

@@ -24,6 +24,7 @@ struct ContactModelSpec {
   std::string damping = "restitution";
   std::string tangential = "mindlin";
   std::string rolling = "none";
+  std::string cohesion = "none";
 };
 
 struct Model {
@@ -55,6 +56,7 @@ struct PairList {
   std::vector<std::uint32_t> j;      // partner index | image code << 27 (npairs)
   std::vector<Vec3> xi;              // tangential spring displacement (npairs, or empty)
   std::vector<Vec3> m_roll;          // rolling spring moment (npairs, or empty)
+  std::vector<double> cohesion;      // the cohesion piece's history (npairs x its kHistorySize, or empty)
 };
 
 // Particle-wall contact candidates and their history.
@@ -65,6 +67,7 @@ struct WallList {
   std::vector<std::uint8_t> active;   // touching at the end of the last step (nentries)
   std::vector<Vec3> xi;               // (nentries, or empty)
   std::vector<Vec3> m_roll;           // (nentries, or empty)
+  std::vector<double> cohesion;       // (nentries x the cohesion piece's kHistorySize, or empty)
 };
 
 // Where every kilogram went.  inserted = present + discharged + lost, always.
@@ -90,7 +93,11 @@ struct MassLedger {
 //   tangential  sticking: c_t |v_t|^2 dt              the dashpot
 //               sliding:  -F_t.v_t dt - (U_t' - U_t)  work not kept by the capped spring: mu F_el x slip
 //   rolling     CDT: -M_r.w_r dt; EPSD: as tangential (dashpot while elastic, work not kept once plastic)
-// Every term is >= 0 up to O(dt^2); the sums are reduced per thread, then in
+//   cohesion    its force is conservative, its potential in the elastic energy (dem/contact/cohesion.hpp);
+//               a JKR contact's breaking (the energy it held, the JKR hysteresis) and the step's error
+//               at the jumps of its force (formation, break) count as normal; the springs' energy at a
+//               break as tangential and rolling
+// Every term is >= 0 up to O(dt^2) (the cohesion jumps: of either sign, O(dt)); the sums are reduced per thread, then in
 // thread order (bitwise identical for a thread count).
 struct EnergyLedger {
   double pair_normal_J = 0, pair_tangential_J = 0, pair_rolling_J = 0;  // particle-particle contacts
@@ -170,6 +177,9 @@ struct Workspace {
   WallList old_walls;
   std::array<Vec3, 27> image_shift{};  // periodic shift of each image code (m)
   double kick_half_dt = 0;  // > 0: the force kernel also applies the closing half kick (s), one parallel region less
+  // how far beyond touching a contact may hold in tension (m; the cohesion piece's reach at the
+  // largest radius, 0 for most laws): added to the lists' cut-off and the mesh contacts' radius
+  double contact_reach_m = 0;
 };
 
 }  // namespace augur::dem

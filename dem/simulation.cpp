@@ -16,7 +16,10 @@ Simulation::Simulation(Model model, std::uint64_t seed) : model_(std::move(model
   elastic_energy_ = k.elastic_energy;
   tangential_history_ = k.tangential_history;
   rolling_history_ = k.rolling_history;
+  cohesion_history_ = k.cohesion_history;
+  contact_reach_ = k.contact_reach;
   if (model_.skin_m <= 0) model_.skin_m = 0.4 * model_.max_radius_m;
+  ws_.contact_reach_m = contact_reach_(model_.materials, model_.max_radius_m);
   state_.rng.reseed(seed);
   state_.walls.resize(model_.walls.size());
   for (std::size_t w = 0; w < model_.walls.size(); ++w) {
@@ -293,10 +296,18 @@ Energies Simulation::energies() const {
   return e;
 }
 
+// the largest radius the lists hold: the model's, or a larger particle's
+double Simulation::largest_radius() const {
+  double r = model_.max_radius_m;
+  for (double x : state_.particles.radius) r = std::max(r, x);
+  return r;
+}
+
 void Simulation::restore(State s) {
   state_ = std::move(s);
   if (state_.walls.size() != model_.walls.size() || state_.energy.wall_work_J.size() != model_.walls.size())
     throw std::invalid_argument("checkpoint has a different number of walls");
+  ws_.contact_reach_m = contact_reach_(model_.materials, largest_radius());
   partition_threads();
 }
 
@@ -330,12 +341,14 @@ std::uint64_t Simulation::state_hash() const {
   H.vec(state_.pairs.j);
   H.vec(state_.pairs.xi);
   H.vec(state_.pairs.m_roll);
+  if (cohesion_history_ > 0) H.vec(state_.pairs.cohesion);  // (a law without it hashes as before)
   H.vec(state_.wall_contacts.offset);
   H.vec(state_.wall_contacts.wall);
   H.vec(state_.wall_contacts.feature);
   H.vec(state_.wall_contacts.active);
   H.vec(state_.wall_contacts.xi);
   H.vec(state_.wall_contacts.m_roll);
+  if (cohesion_history_ > 0) H.vec(state_.wall_contacts.cohesion);
   for (const auto& w : state_.walls) {
     H.pod(w.X_WB);
     H.pod(w.v_WBo);

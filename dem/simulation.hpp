@@ -32,7 +32,7 @@ struct Energies {
   double kinetic_translational_J = 0;
   double kinetic_rotational_J = 0;
   double gravitational_J = 0;   // m g . x summed, relative to the origin: -sum m (g . x)
-  double elastic_J = 0;         // stored in contact springs (normal, tangential, rolling)
+  double elastic_J = 0;         // stored in contact springs (normal with cohesion, tangential, rolling)
   double total() const { return kinetic_translational_J + kinetic_rotational_J + gravitational_J + elastic_J; }
 };
 
@@ -86,6 +86,7 @@ class Simulation {
   void remove_sinks(int leaving);
   void feed_inlets();
   void rebuild_lists();
+  double largest_radius() const;
   double wall_displacement_bound() const;
   void partition_threads();
   int chunk_count() const;
@@ -100,6 +101,8 @@ class Simulation {
   ForceKernel forces_ = nullptr;
   EnergyKernel elastic_energy_ = nullptr;
   bool tangential_history_ = false, rolling_history_ = false;
+  int cohesion_history_ = 0;  // doubles per contact
+  double (*contact_reach_)(const MaterialTable&, double) = nullptr;
   int threads_ = 1;
   std::unique_ptr<Team> team_;
   std::vector<Wall::Reach> wall_reach_;

@@ -21,26 +21,41 @@ using Normals = TypeList<HertzNormal, HookeNormal>;
 using Dampings = TypeList<RestitutionDamping, NoDamping>;
 using Tangentials = TypeList<MindlinTangential, NoTangential>;
 using Rollings = TypeList<NoRolling, CdtRolling, EpsdRolling>;
+using Cohesions = TypeList<NoCohesion, SjkrCohesion, JkrCohesion>;
 
 template <class... T>
 std::vector<std::string> names(TypeList<T...>) {
   return {T::kName...};
 }
 
-template <isa::Path P, bool kTally, class N, class D, class T, class R>
+// (a cohesion piece that does not compose with the normal law is not compiled with it)
+template <isa::Path P, bool kTally, class N, class D, class T, class R, class C>
 bool match(const ContactModelSpec& s, ContactKernels& out) {
-  if (s.normal != N::kName || s.damping != D::kName || s.tangential != T::kName || s.rolling != R::kName) return false;
-  using Law = ContactLaw<N, D, T, R>;
-  (kTally ? out.forces_tally : out.forces) = &compute_forces<Law, P, kTally>;
-  out.elastic_energy = &contact_energy<Law>;
-  out.tangential_history = Law::kTangentialHistory;
-  out.rolling_history = Law::kRollingHistory;
-  return true;
+  if constexpr (!C::template kComposesWith<N>) {
+    (void)s, (void)out;
+    return false;
+  } else {
+    if (s.normal != N::kName || s.damping != D::kName || s.tangential != T::kName || s.rolling != R::kName ||
+        s.cohesion != C::kName)
+      return false;
+    using Law = ContactLaw<N, D, T, R, C>;
+    (kTally ? out.forces_tally : out.forces) = &compute_forces<Law, P, kTally>;
+    out.elastic_energy = &contact_energy<Law>;
+    out.contact_reach = &detail::contact_reach<Law>;
+    out.tangential_history = Law::kTangentialHistory;
+    out.rolling_history = Law::kRollingHistory;
+    out.cohesion_history = Law::kCohesionHistory;
+    return true;
+  }
 }
 
+template <isa::Path P, bool kTally, class N, class D, class T, class R, class... C>
+bool over_cohesion(const ContactModelSpec& s, ContactKernels& out, TypeList<C...>) {
+  return (match<P, kTally, N, D, T, R, C>(s, out) || ...);
+}
 template <isa::Path P, bool kTally, class N, class D, class T, class... R>
 bool over_rolling(const ContactModelSpec& s, ContactKernels& out, TypeList<R...>) {
-  return (match<P, kTally, N, D, T, R>(s, out) || ...);
+  return (over_cohesion<P, kTally, N, D, T, R>(s, out, Cohesions{}) || ...);
 }
 template <isa::Path P, bool kTally, class N, class D, class... T>
 bool over_tangential(const ContactModelSpec& s, ContactKernels& out, TypeList<T...>) {
@@ -56,6 +71,7 @@ bool over_normal(const ContactModelSpec& s, ContactKernels& out, TypeList<N...>)
 }
 
 // the kernels of composition `s` on path P, with or without the tally; false if no piece matches
+// (or the cohesion piece does not compose with the normal law)
 template <isa::Path P, bool kTally>
 bool compose(const ContactModelSpec& s, ContactKernels& out) {
   return over_normal<P, kTally>(s, out, Normals{});

@@ -20,12 +20,14 @@ struct ContactKinematics {
   double inv_m_eff = 0;  // 1 / m* (1/kg)
   double r_eff = 0;   // effective radius R* = R_i R_j / (R_i + R_j), or R_i against a wall (m)
   double i_eff = 0;   // effective rotational inertia about the contact point (kg m^2), EPSD only
+  double inv_r_sum = 0;  // 1 / (R_i + R_j), 0 against a wall (1/m); pieces with kNeedsRadiusSum only
 };
 
 // Per-contact memory the engine stores between steps (one slot per contact).
 struct ContactHistory {
   Vec3* xi = nullptr;      // tangential spring displacement (m), in the current tangent plane
   Vec3* m_roll = nullptr;  // rolling spring moment (N m), EPSD only
+  double* cohesion = nullptr;  // the cohesion piece's (its kHistorySize doubles), or none
 };
 
 struct ContactForce {

@@ -37,12 +37,40 @@ std::vector<std::string> normal_law_names() { return detail::names(detail::Norma
 std::vector<std::string> damping_law_names() { return detail::names(detail::Dampings{}); }
 std::vector<std::string> tangential_law_names() { return detail::names(detail::Tangentials{}); }
 std::vector<std::string> rolling_law_names() { return detail::names(detail::Rollings{}); }
+std::vector<std::string> cohesion_law_names() { return detail::names(detail::Cohesions{}); }
+
+namespace detail {
+// the normal laws cohesion piece C composes with
+template <class C, class... N>
+std::vector<std::string> normals_for(TypeList<N...>) {
+  std::vector<std::string> v;
+  ((C::template kComposesWith<N> ? v.push_back(N::kName) : void()), ...);
+  return v;
+}
+template <class... C>
+std::string problem(const ContactModelSpec& s, TypeList<C...>) {
+  std::string why;
+  auto one = [&](const char* name, const std::vector<std::string>& normals) {
+    if (s.cohesion != name) return;
+    for (const auto& n : normals)
+      if (n == s.normal) return;
+    why = "the cohesion law '" + s.cohesion + "' does not compose with the normal law '" + s.normal +
+          "'; it takes normal: " + join(normals);
+  };
+  (one(C::kName, normals_for<C>(Normals{})), ...);
+  return why;
+}
+}  // namespace detail
+
+std::string composition_problem(const ContactModelSpec& spec) { return detail::problem(spec, detail::Cohesions{}); }
 
 ContactKernels find_contact_kernels(const ContactModelSpec& spec, isa::Path path) {
   check("normal", spec.normal, normal_law_names());
   check("damping", spec.damping, damping_law_names());
   check("tangential", spec.tangential, tangential_law_names());
   check("rolling", spec.rolling, rolling_law_names());
+  check("cohesion", spec.cohesion, cohesion_law_names());
+  if (const std::string why = composition_problem(spec); !why.empty()) throw std::invalid_argument(why);
   ContactKernels k;
   switch (path) {
     case isa::Path::avx512: detail::compose<isa::Path::avx512, false>(spec, k), detail::compose<isa::Path::avx512, true>(spec, k); break;
