@@ -48,7 +48,7 @@ std::string number_text(double x) {
 std::string unit_of(const std::string& key) {
   static const std::pair<const char*, const char*> kSuffix[] = {
       {"_Nm_s_rad", "N m s/rad"}, {"_Nm_rad", "N m/rad"}, {"_kg_m3", "kg/m^3"}, {"_kg_m2", "kg m^2"}, {"_kg_s", "kg/s"},
-      {"_rad_s", "rad/s"},        {"_m_s2", "m/s^2"},     {"_m_s", "m/s"},      {"_A2s", "A^2 s"},    {"_J_m2", "J/m^2"},
+      {"_rad_s", "rad/s"},        {"_m_s2", "m/s^2"},     {"_m_s", "m/s"},      {"_A2s", "A^2 s"},    {"_J_m2", "J/m^2"}, {"_J_m3", "J/m^3"},
       {"_N_m", "N/m"},            {"_Nm", "N m"},         {"_rpm", "rev/min"},  {"_deg", "deg"},     {"_rad", "rad"},
       {"_kW", "kW"},              {"_Pa", "Pa"},          {"_ohm", "ohm"},      {"_Hz", "Hz"},       {"_kg", "kg"},
       {"_W", "W"},                {"_J", "J"},            {"_A", "A"},          {"_V", "V"},         {"_H", "H"},
@@ -357,7 +357,9 @@ int read_material_ref(Obj& o, const dem::MaterialTable& t, const std::string& ke
   return id;
 }
 
-dem::Interaction read_interaction(Obj& o, const dem::Interaction& base, bool hooke) {
+// An interaction: `base` with the keys `o` gives (the default's base is dem::Interaction{}).
+dem::Interaction read_interaction(Obj& o, const dem::Interaction& base, const dem::ContactModelSpec& law, bool is_default) {
+  const bool hooke = law.normal == "hooke";
   dem::Interaction in = base;
   in.friction = o.num("friction", base.friction, "a sliding friction coefficient >= 0", non_negative);
   in.rolling_friction = o.num("rolling_friction", base.rolling_friction, "a rolling friction coefficient >= 0", non_negative);
@@ -369,6 +371,22 @@ dem::Interaction read_interaction(Obj& o, const dem::Interaction& base, bool hoo
       o.num("tangential_stiffness_N_m", base.tangential_stiffness_N_m, "a stiffness > 0 (N/m)", positive);
   if (hooke && !(in.normal_stiffness_N_m > 0))
     o.fail("normal_stiffness_N_m", "a stiffness > 0 (N/m): the hooke normal law needs it");
+  // a cohesion piece's coefficient (dem/contact/cohesion.hpp): read where contact.cohesion chooses
+  // the piece, and then required in the default; refused with any other piece
+  auto cohesion = [&](const std::string& piece, const std::string& key, double base_value, const std::string& expected) {
+    if (law.cohesion != piece) {
+      if (o.has(key))
+        o.fail(key, "no " + key + " with contact.cohesion: " + law.cohesion + " (it is the coefficient of contact: {cohesion: " +
+                        piece + "})");
+      return base_value;
+    }
+    if (is_default && !o.has(key)) o.fail(key, expected + " (required with contact.cohesion: " + piece + ")");
+    return o.num(key, base_value, expected, non_negative);
+  };
+  in.cohesion_energy_density_J_m3 = cohesion("sjkr", "cohesion_energy_density_J_m3", base.cohesion_energy_density_J_m3,
+                                             "a cohesion energy density >= 0 (J/m^3)");
+  in.surface_energy_J_m2 =
+      cohesion("jkr", "surface_energy_J_m2", base.surface_energy_J_m2, "a surface energy (work of adhesion) >= 0 (J/m^2)");
   return in;
 }
 
@@ -1158,9 +1176,11 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     m.contact.damping = c.choice("damping", "restitution", dem::damping_law_names());
     m.contact.tangential = c.choice("tangential", "mindlin", dem::tangential_law_names());
     m.contact.rolling = c.choice("rolling", "none", dem::rolling_law_names());
+    m.contact.cohesion = c.choice("cohesion", "none", dem::cohesion_law_names());
+    if (const std::string why = dem::composition_problem(m.contact); !why.empty())
+      c.fail("cohesion", "a cohesion law that composes with normal: " + m.contact.normal + " (" + why + ")");
     c.finish();
   }
-  const bool hooke = m.contact.normal == "hooke";
 
   // materials and interactions
   {
@@ -1184,7 +1204,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     dem::Interaction dflt;
     {
       Obj d = inter.child("default", false);
-      dflt = read_interaction(d, dem::Interaction{}, hooke);
+      dflt = read_interaction(d, dem::Interaction{}, m.contact, true);
       d.finish();
     }
     m.materials.set_all_interactions(dflt);
@@ -1196,7 +1216,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
         id[k] = names[k].IsScalar() ? m.materials.find(names[k].Scalar()) : -1;
         if (id[k] < 0) p.fail("materials", "two names defined under materials");
       }
-      m.materials.set_interaction(id[0], id[1], read_interaction(p, dflt, hooke));
+      m.materials.set_interaction(id[0], id[1], read_interaction(p, dflt, m.contact, false));
       p.finish();
     }
     inter.finish();
