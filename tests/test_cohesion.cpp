@@ -6,14 +6,18 @@
 // keys.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <numbers>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include "app/checkpoint.hpp"
 #include "app/scenario.hpp"
 #include "dem/contact/law.hpp"
 #include "dem/contact/registry.hpp"
@@ -432,6 +436,55 @@ TEST(CohesionEnergy, SettlingCohesiveBedBalances) {
     std::printf("cohesive bed (%s): residual / dissipated = %.2e, elastic %.3e J\n", cohesion, residual / E.dissipated_J(),
                 e.elastic_J);
   }
+}
+
+// A cohesive bed (JKR on particles and walls, a contact held in tension
+// survives a checkpoint) resumed from a checkpoint equals the uninterrupted
+// run bitwise: the cohesion history is state, saved and restored.
+TEST(CohesionCheckpoint, ResumedJkrBedEqualsTheUninterruptedRun) {
+  Model m;
+  Interaction in;
+  in.friction = 0.5;
+  in.restitution = 0.5;
+  in.surface_energy_J_m2 = 0.05;
+  m.materials.add(Material{"grains", 5e6, 0.3, 1000}, in);
+  m.contact.cohesion = "jkr";
+  m.domain.lo = {0, 0, 0};
+  m.domain.hi = {0.02, 0.02, 0.04};
+  m.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}, 0));
+  m.walls.push_back(Wall::plane("side", {0, 0, 0}, {1, 0, 0}, 0));
+  m.dt_s = 1e-5;
+  m.max_radius_m = 0.001;
+  Fill f;
+  f.region = Region::box({0.001, 0.001, 0.001}, {0.019, 0.019, 0.03});
+  f.count = 200;
+  f.size.diameter_m = 0.002;
+  f.velocity_jitter_m_s = 0.1;
+  Simulation a(m, 5);
+  a.fill(f);
+  a.run(12000);  // a bed on the floor
+  const std::string path = (std::filesystem::temp_directory_path() / ("augur_cohesion_" + std::to_string(::getpid()) + ".bin")).string();
+  app::write_checkpoint(path, a.state());
+  int in_tension = 0;  // held at a negative overlap at the checkpoint
+  {
+    const State& st = a.state();
+    for (std::size_t i = 0; i < st.particles.size(); ++i)
+      for (std::int64_t k = st.pairs.offset[i]; k < st.pairs.offset[i + 1]; ++k) {
+        const std::size_t j = st.pairs.j[static_cast<std::size_t>(k)] & kIndexMask;
+        const double gap = norm(st.particles.x[i] - st.particles.x[j]) - st.particles.radius[i] - st.particles.radius[j];
+        in_tension += st.pairs.cohesion[static_cast<std::size_t>(k)] > 0 && gap > 0 ? 1 : 0;
+      }
+  }
+  a.run(2000);
+  Simulation b(m, 5);
+  b.restore(app::read_checkpoint(path));
+  b.run(2000);
+  std::filesystem::remove(path);
+  EXPECT_GT(a.report().pair_contacts, 50);
+  EXPECT_GT(in_tension, 0) << "contacts held in tension cross the checkpoint";
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  std::printf("JKR bed: %lld contacts, %d held in tension at the checkpoint\n", static_cast<long long>(a.report().pair_contacts),
+              in_tension);
 }
 
 // `none` is the law as it was: the state hash of a case through every kind of
