@@ -5,10 +5,10 @@
 // are saved with it; dem/state_visit.hpp lists every field, once, for the
 // checkpoint and the state hash.
 //
-// Format 3 (docs/output_schema.md), the writing machine's byte order (little-endian):
+// Format 4 (docs/output_schema.md; 4 added the contacts' cohesion history), the writing machine's byte order (little-endian):
 //   offset  bytes  field
 //   0       7      magic "AUGCKPT"
-//   7       1      format version, one ASCII digit: '3' (where format 2 kept its '2')
+//   7       1      format version, one ASCII digit: '4' (where format 2 kept its '2')
 //   8       8      scenario fingerprint, uint64 (scenario_fingerprint; 0: none given)
 //   16      8      payload size in bytes, uint64
 //   24      8      checksum, uint64: FNV-1a 64 of bytes 0-23, continued over the payload
@@ -25,7 +25,7 @@
 
 namespace augur::app {
 
-constexpr char kCheckpointVersion = '3';
+constexpr char kCheckpointVersion = '4';  // 4: the contacts' cohesion history
 constexpr std::size_t kCheckpointHeaderBytes = 32;
 
 // FNV-1a 64 of the scenario text after overrides (Scenario::text, what the run

@@ -42,12 +42,14 @@ void visit(Archive& ar, S& s) {
   ar("pairs", "j", s.pairs.j);
   ar("pairs", "xi", s.pairs.xi);
   ar("pairs", "m_roll", s.pairs.m_roll);
+  ar("pairs", "cohesion", s.pairs.cohesion);
   ar("wall_contacts", "offset", s.wall_contacts.offset);
   ar("wall_contacts", "wall", s.wall_contacts.wall);
   ar("wall_contacts", "feature", s.wall_contacts.feature);
   ar("wall_contacts", "active", s.wall_contacts.active);
   ar("wall_contacts", "xi", s.wall_contacts.xi);
   ar("wall_contacts", "m_roll", s.wall_contacts.m_roll);
+  ar("wall_contacts", "cohesion", s.wall_contacts.cohesion);
   ar("walls", "walls", s.walls);
   ar("ledger", "inserted_kg", s.ledger.inserted_kg);
   ar("ledger", "discharged_kg", s.ledger.discharged_kg);

@@ -328,13 +328,13 @@ TEST(Checkpoint, DamagedForeignAndMisplacedFilesAreRefused) {
   expect("a scenario file", refusal(bad, fp), "is not an Augur checkpoint");
   spit(bad, std::string("\x89PNG\r\n\x1a\n", 8) + std::string(100, '\0'));
   expect("an image", refusal(bad, fp), "is not an Augur checkpoint");
-  for (const char v : {'2', '4'}) {
+  for (const char v : {'3', '5'}) {
     std::string other = bytes;
     other[7] = v;
     spit(bad, other);
     expect(std::string("version ") + v, refusal(bad, fp),
-           std::string("has format version ") + v + " (written by an " + (v == '2' ? "older" : "newer") +
-               " build); this build reads version 3");
+           std::string("has format version ") + v + " (written by an " + (v == '3' ? "older" : "newer") +
+               " build); this build reads version 4");
   }
   spit(bad, bytes);
   expect("another scenario", refusal(bad, fp + 1), "was written by another scenario");
