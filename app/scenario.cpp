@@ -1323,8 +1323,12 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     m.contact.tangential = c.choice("tangential", "mindlin", dem::tangential_law_names());
     m.contact.rolling = c.choice("rolling", "none", dem::rolling_law_names());
     m.contact.cohesion = c.choice("cohesion", "none", dem::cohesion_law_names());
-    if (const std::string why = dem::composition_problem(m.contact); !why.empty())
+    m.contact.rolling_torque_on_walls = c.boolean("rolling_torque_on_walls", true);
+    if (const std::string why = dem::composition_problem(m.contact); !why.empty()) {
+      if (m.contact.rolling != "none" && m.contact.tangential == "none")
+        c.fail("rolling", "rolling: none with tangential: none (" + why + ")");
       c.fail("cohesion", "a cohesion law that composes with normal: " + m.contact.normal + " (" + why + ")");
+    }
     c.finish();
   }
 

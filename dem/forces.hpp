@@ -36,12 +36,15 @@ struct WallBatch {
   const PairCoeffs* pc[kSize];
   double nx[kSize], ny[kSize], nz[kSize], delta[kSize];     // normal (wall -> centre), overlap
   double vx[kSize], vy[kSize], vz[kSize], wx[kSize], wy[kSize], wz[kSize];  // contact-point velocity, spin, relative to the wall
+  double owx[kSize], owy[kSize], owz[kSize];      // the particle's own spin (with rolling resistance only)
   double m[kSize], inv_m[kSize], r[kSize], arm[kSize];
   double cx[kSize], cy[kSize], cz[kSize];        // centre (image): the torque about the wall's moment point
   Vec3 xi[kSize], m_roll[kSize];                 // history, copied in and out
   double coh[kSize];                             // the cohesion piece's history (kCohesionHistory <= 1)
   double fx[kSize], fy[kSize], fz[kSize], tx[kSize], ty[kSize], tz[kSize];  // force on the particle, torque about its centre
+  double rx[kSize], ry[kSize], rz[kSize];        // the part of that torque the wall feels back (with rolling resistance only)
   double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
+  bool rolling_on_wall = true;  // the wall feels the rolling moment's reaction (ContactModelSpec::rolling_torque_on_walls)
   // the row whose sums are open across flushes
   std::int64_t row = -1;
   Vec3 fi, ti;
@@ -50,6 +53,7 @@ struct WallBatch {
 template <class Law, bool kTally>
 void evaluate_walls(WallBatch& __restrict bt, double dt) {
   const int n = bt.n;
+  const bool rolling_on_wall = bt.rolling_on_wall;
 #pragma GCC ivdep
   for (int c = 0; c < n; ++c) {
     ContactKinematics k;
@@ -62,15 +66,33 @@ void evaluate_walls(WallBatch& __restrict bt, double dt) {
     k.inv_m_eff = bt.inv_m[c];
     k.r_eff = bt.r[c];
     if constexpr (Law::kNeedsInertia) k.i_eff = 1.4 * bt.m[c] * bt.r[c] * bt.r[c];
+    if constexpr (Law::kHasRolling) {
+      k.w_i = {bt.owx[c], bt.owy[c], bt.owz[c]};
+      k.w_j = k.w_i - k.w_rel;  // the wall's
+    }
+    if constexpr (Law::kNeedsSpin) {
+      k.arm_i = bt.arm[c];
+      k.inv_inertia_i = 2.5 * bt.inv_m[c] / (bt.r[c] * bt.r[c]);  // solid sphere
+    }
     ContactHistory h;
     if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
     if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
     if constexpr (Law::kCohesionHistory > 0) h.cohesion = &bt.coh[c];
     const ContactForce cf = Law::eval(*bt.pc[c], k, dt, h);
-    const Vec3 tc = bt.arm[c] * cross(cf.f_t, k.n) + cf.m_roll;  // torque about the centre
+    const Vec3 tf = bt.arm[c] * cross(cf.f_t, k.n);  // friction's torque about the centre
+    const Vec3 tc = tf + cf.m_roll;
     bt.fx[c] = cf.force.x, bt.fy[c] = cf.force.y, bt.fz[c] = cf.force.z;
     bt.tx[c] = tc.x, bt.ty[c] = tc.y, bt.tz[c] = tc.z;
     if constexpr (kTally) bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
+    if constexpr (Law::kHasRolling) {
+      // the wall feels friction's reaction and the rolling moment's (m_roll_j), unless the choice is
+      // EDEM's (rolling_torque_on_walls false): then the moment's work against the wall's rotation is
+      // no longer the wall's, and the particle's loss is -m_roll.omega_i
+      const Vec3 r = rolling_on_wall ? tf - cf.m_roll_j : tf;
+      bt.rx[c] = r.x, bt.ry[c] = r.y, bt.rz[c] = r.z;
+      if constexpr (kTally)
+        if (!rolling_on_wall) bt.d_r[c] += dot(cf.m_roll_j, k.w_j) * dt;
+    }
   }
 }
 
@@ -99,7 +121,10 @@ void flush_walls(WallBatch& bt, double dt, State& st, const Workspace& ws, Works
     bt.ti += tc;
     WallLoad& load = th.wall_loads[bt.wall[c]];
     load.force_N -= f;
-    load.torque_Nm -= cross(Vec3{bt.cx[c], bt.cy[c], bt.cz[c]} - ws.wall_moment_point[bt.wall[c]], f) + tc;
+    // the reaction of the torque about the centre: all of it, or (rolling resistance) its part bt.r
+    Vec3 tr = tc;
+    if constexpr (Law::kHasRolling) tr = {bt.rx[c], bt.ry[c], bt.rz[c]};
+    load.torque_Nm -= cross(Vec3{bt.cx[c], bt.cy[c], bt.cz[c]} - ws.wall_moment_point[bt.wall[c]], f) + tr;
     if constexpr (kTally) {
       th.dissipated_J[3] += bt.d_n[c];
       th.dissipated_J[4] += bt.d_t[c];
@@ -137,6 +162,7 @@ inline void wall_contact(const Model& model, State& st, const Workspace& ws, Wor
   bt.delta[q] = R - touch.gap;
   bt.vx[q] = v_rel.x, bt.vy[q] = v_rel.y, bt.vz[q] = v_rel.z;
   bt.wx[q] = w_rel.x, bt.wy[q] = w_rel.y, bt.wz[q] = w_rel.z;
+  if constexpr (Law::kHasRolling) bt.owx[q] = P.omega[i].x, bt.owy[q] = P.omega[i].y, bt.owz[q] = P.omega[i].z;
   bt.m[q] = P.mass[i], bt.inv_m[q] = P.inv_mass[i], bt.r[q] = R, bt.arm[q] = arm;
   bt.cx[q] = c.x, bt.cy[q] = c.y, bt.cz[q] = c.z;
   if constexpr (Law::kTangentialHistory) bt.xi[q] = L.xi[entry];
@@ -332,6 +358,14 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     kin.r_eff = ri * rj / rsum;
     if constexpr (Law::kNeedsInertia) kin.i_eff = 1.0 / (1.0 / (1.4 * mi * ri * ri) + 1.0 / (1.4 * mj * rj * rj));
     if constexpr (Law::kNeedsRadiusSum) kin.inv_r_sum = 1.0 / rsum;
+    if constexpr (Law::kNeedsSpin) {
+      kin.w_i = wi;
+      kin.w_j = wj;
+      kin.arm_i = ai;
+      kin.arm_j = aj;
+      kin.inv_inertia_i = 2.5 / (mi * ri * ri);  // solid spheres
+      kin.inv_inertia_j = 2.5 / (mj * rj * rj);
+    }
     ContactHistory h;
     if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
     if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
@@ -339,7 +373,9 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     const PairCoeffs& pc = kSingleMaterial ? pc0 : *bt.pc[c];
     const ContactForce cf = Law::eval(pc, kin, dt, h);
     const Vec3 ftxn = cross(cf.f_t, kin.n);
-    const Vec3 ti = ai * ftxn + cf.m_roll, tj = aj * ftxn - cf.m_roll;
+    const Vec3 ti = ai * ftxn + cf.m_roll;
+    Vec3 tj = aj * ftxn - cf.m_roll;  // (without rolling as before, to the sign of a zero)
+    if constexpr (Law::kHasRolling) tj = aj * ftxn + cf.m_roll_j;
     bt.fx[c] = cf.force.x, bt.fy[c] = cf.force.y, bt.fz[c] = cf.force.z;
     bt.tix[c] = ti.x, bt.tiy[c] = ti.y, bt.tiz[c] = ti.z;
     bt.tjx[c] = tj.x, bt.tjy[c] = tj.y, bt.tjz[c] = tj.z;
@@ -398,6 +434,7 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   double d_n = 0, d_t = 0, d_r = 0;  // dissipated in pair contacts, summed in a fixed order
   PairBatch batch;
   WallBatch walls;
+  walls.rolling_on_wall = model.contact.rolling_torque_on_walls;
   int nb = 0;  // touching pairs in the batch (a local: the stores into the batch cannot alias it)
   int na = 0;  // apart candidates in batch.apart
   // the batch's contacts: gathered, evaluated, then added to both particles, history stored back

@@ -25,6 +25,9 @@ struct ContactModelSpec {
   std::string tangential = "mindlin";
   std::string rolling = "none";
   std::string cohesion = "none";
+  // whether a wall feels the rolling moment's reaction in its torque (Newton's third law, and
+  // the angular momentum balance); EDEM leaves it out of geometry torque by default since 2018
+  bool rolling_torque_on_walls = true;
 };
 
 struct Model {

@@ -1,12 +1,16 @@
-// Rolling resistance, after Ai, Chen, Rotter & Ooi, Powder Technology 206
-// (2011) 269-282, against rolling_resistance_single_sphere_flat_analytical.csv.
-//
-//   cdt  (model A, constant directional torque M_r = mu_r R* F_n): a sphere
-//        rolling without slip on a flat wall decelerates at (5/7) mu_r g.
-//   epsd (model C, elastic-plastic spring-dashpot): a sphere on an incline
-//        stays at rest for tan(theta) < mu_r and rolls for tan(theta) > mu_r,
+// Rolling resistance (dem/contact/rolling.hpp) against closed forms and
+// rolling_resistance_single_sphere_flat_analytical.csv:
+//   cdt, edem_standard, edem_rvd (constant torque, with a static branch): a
+//        sphere rolling without slip on a flat wall decelerates at
+//        (5/7) mu_r g (with its arm: R for cdt and edem_rvd against a wall, the
+//        centre-to-contact distance for edem_standard); on a sub-critical
+//        incline it holds still at any step, above it rolls at the closed form.
+//   epsd (Ai et al. 2011 model C, elastic-plastic spring-dashpot): a sphere on an
+//        incline stays at rest for tan(theta) < mu_r and rolls for tan(theta) > mu_r,
 //        then (the spring fully mobilised) accelerating at
 //        (5/7) g (sin(theta) - mu_r cos(theta)).
+//   two spheres pressed together and spun separate the absolute rotation
+//        (edem_standard) from the relative one (cdt, edem_rvd).
 //   belt (a translating plane wall) sets a sphere rolling at 2/7 of its speed.
 //
 // Setup: glass-like sphere R = 10 mm on a rigid plane wall, E = 1e8 Pa (soft:
@@ -20,6 +24,7 @@
 #include <numbers>
 #include <string>
 
+#include "app/scenario.hpp"
 #include "verification_helpers.hpp"
 
 using namespace augur;
@@ -31,7 +36,7 @@ namespace {
 constexpr double kR = 0.01, kRho = 2500, kE = 1e8, kNu = 0.3, kG = 9.81;
 
 // Plane z = 0; gravity of magnitude g tilted by theta about y (down-slope +x).
-Simulation make_sim(const std::string& rolling, double mu_r, double theta, const Vec3& v0, const Vec3& w0) {
+Simulation make_sim(const std::string& rolling, double mu_r, double theta, const Vec3& v0, const Vec3& w0, double dt = 2e-5) {
   Model m;
   Interaction in;
   in.friction = 0.5;
@@ -42,7 +47,7 @@ Simulation make_sim(const std::string& rolling, double mu_r, double theta, const
   m.materials.set_all_interactions(in);
   m.contact.rolling = rolling;
   m.gravity_m_s2 = {kG * std::sin(theta), 0, -kG * std::cos(theta)};
-  m.dt_s = 2e-5;
+  m.dt_s = dt;
   m.max_radius_m = kR;
   m.domain.lo = {-5, -1, -1};
   m.domain.hi = {20, 1, 1};
@@ -69,42 +74,105 @@ struct Fit {
   double slope() const { return (n * stv - st * sv) / (n * stt - st * st); }
 };
 
+// The arm of a sphere's contact with the plane: its centre-to-contact distance
+// R - delta0 at the static overlap (EDEM standard's R_i), and the deceleration
+// of a sphere rolling without slip against a rolling torque mu_r F_n L:
+//   v = w g,  m a = F_t,  I dw/dt = -F_t g - mu_r F_n L   =>   a = mu_r g L g / (I/m + g^2)
+// with g the centre-to-contact distance: (5/7) mu_r g for L = g = R.
+double static_gap(double theta) {
+  Model m;
+  m.materials.add(Material{"glass", kE, kNu, kRho});
+  m.materials.add(rigid_material());
+  const double E_star = m.materials.pair(0, 1).E_star, mass = sphere_mass(kRho, kR);
+  return kR - std::pow(mass * kG * std::cos(theta) / (4.0 / 3.0 * E_star * std::sqrt(kR)), 2.0 / 3.0);
+}
+double rolling_deceleration(const std::string& law, double mu_r, double theta) {
+  const double g = static_gap(theta), arm = law == "edem_standard" ? g : kR;  // cdt, edem_rvd: R* = R
+  return mu_r * kG * std::cos(theta) * arm * g / (0.4 * kR * kR + g * g);
+}
+
 }  // namespace
 
-// CDT: deceleration (5/7) mu_r g within 2 % (the brief's tolerance; the
+// The three constant-torque laws (cdt, edem_standard, edem_rvd): deceleration
+// against the closed form above, within 0.5 % (the issue's tolerance; the
 // integration error is far smaller, the small vertical oscillation left from
-// the start is damped by e = 0.5 within ~0.02 s, and the fit starts at 0.05 s).
-TEST(Rolling, CdtFlatDecelerationIsFiveSeventhsMuRG) {
+// the start is damped by e = 0.5 within ~0.02 s, and the fit starts at
+// 0.05 s), checked against the table's (5/7) mu_r g; the static branch does
+// not touch a rolling sphere.
+TEST(Rolling, ConstantTorqueFlatDeceleration) {
   const Csv csv = read_reference_csv("rolling_resistance_single_sphere_flat_analytical.csv");
   int checked = 0;
-  for (std::size_t row = 0; row < csv.rows.size(); ++row) {
-    const double mu_r = csv.num(row, "mu_r (M_r = mu_r*R*Fn)"), v0 = csv.num(row, "v0_m_s");
-    const double a_ref = csv.num(row, "deceleration_m_s2"), t_stop = csv.num(row, "stop_time_s");
-    // the table's closed form, recomputed (guards the reading of the table)
-    ASSERT_NEAR(a_ref, 5.0 / 7.0 * mu_r * kG, 1e-4);
-    // a representative subset keeps the run short: mu_r 0.02 .. 0.3 at v0 = 0.5 m/s
-    if (v0 != 0.5 || mu_r < 0.02) continue;
-    Simulation s = make_sim("cdt", mu_r, 0, {v0, 0, 0}, {0, v0 / kR, 0});
-    const double dt = s.model().dt_s;
-    Fit fit;
-    const std::int64_t steps = static_cast<std::int64_t>(0.8 * t_stop / dt);
-    double slip_max = 0;
-    for (std::int64_t k = 1; k <= steps; ++k) {
-      s.step();
-      const double t = static_cast<double>(k) * dt;
-      const auto& P = s.state().particles;
-      if (t > 0.05) fit.add(t, P.v[0].x);
-      slip_max = std::max(slip_max, std::fabs(P.v[0].x - kR * P.omega[0].y));
+  for (const char* law : {"cdt", "edem_standard", "edem_rvd"})
+    for (std::size_t row = 0; row < csv.rows.size(); ++row) {
+      const double mu_r = csv.num(row, "mu_r (M_r = mu_r*R*Fn)"), v0 = csv.num(row, "v0_m_s");
+      const double a_table = csv.num(row, "deceleration_m_s2"), t_stop = csv.num(row, "stop_time_s");
+      // the table's closed form, recomputed (guards the reading of the table)
+      ASSERT_NEAR(a_table, 5.0 / 7.0 * mu_r * kG, 1e-4);
+      // a representative subset keeps the run short: mu_r 0.02 .. 0.3 at v0 = 0.5 m/s
+      if (v0 != 0.5 || mu_r < 0.02) continue;
+      const double a_ref = rolling_deceleration(law, mu_r, 0);
+      EXPECT_NEAR(a_ref / a_table, 1.0, 1e-3) << "the arm R - delta0 differs from R by 4e-4 at most";
+      Simulation s = make_sim(law, mu_r, 0, {v0, 0, 0}, {0, v0 / kR, 0});
+      const double dt = s.model().dt_s;
+      Fit fit;
+      const std::int64_t steps = static_cast<std::int64_t>(0.8 * t_stop / dt);
+      double slip_max = 0;
+      for (std::int64_t k = 1; k <= steps; ++k) {
+        s.step();
+        const double t = static_cast<double>(k) * dt;
+        const auto& P = s.state().particles;
+        if (t > 0.05) fit.add(t, P.v[0].x);
+        slip_max = std::max(slip_max, std::fabs(P.v[0].x - kR * P.omega[0].y));
+      }
+      const double a = -fit.slope();
+      std::printf("%s mu_r %.2f: deceleration %.5f m/s^2 vs %.5f (err %+.3f %%), max slip velocity %.2e m/s\n",
+                  law, mu_r, a, a_ref, 100 * (a / a_ref - 1), slip_max);
+      EXPECT_NEAR(a / a_ref, 1.0, 0.005) << law << " mu_r " << mu_r;
+      // rolling without slip: the contact point velocity stays ~0 (1 % of v0)
+      EXPECT_LT(slip_max, 0.01 * v0) << "mu_r " << mu_r;
+      ++checked;
     }
-    const double a = -fit.slope();
-    std::printf("cdt mu_r %.2f: deceleration %.5f m/s^2 vs %.5f (err %+.3f %%), max slip velocity %.2e m/s\n", mu_r, a,
-                a_ref, 100 * (a / a_ref - 1), slip_max);
-    EXPECT_NEAR(a / a_ref, 1.0, 0.02) << "mu_r " << mu_r;
-    // rolling without slip: the contact point velocity stays ~0 (1 % of v0)
-    EXPECT_LT(slip_max, 0.01 * v0) << "mu_r " << mu_r;
-    ++checked;
-  }
-  EXPECT_GE(checked, 4);
+  EXPECT_GE(checked, 12);
+}
+
+// The static branch: a sphere set on an incline below the critical slope
+// (tan(theta) = 0.05 and 0.08 < mu_r = 0.1) holds still with every
+// constant-torque law, at every step: after 0.5 s its speed and its mean
+// speed over the next 0.5 s are below 1e-9 m/s (the plain model A crept at a
+// steady 5e-5 m/s, proportional to the step).  Above (tan = 0.2) it rolls at
+//   a = g (sin(theta) g_c - mu_r cos(theta) L) g_c / (I/m + g_c^2)  ~  (5/7) g (sin - mu_r cos)
+// within 0.5 %, at every step.
+TEST(Rolling, ConstantTorqueHoldsOnSubcriticalIncline) {
+  const double mu_r = 0.1;
+  for (const char* law : {"cdt", "edem_standard", "edem_rvd"})
+    for (const double dt : {2e-5, 1e-5, 5e-6}) {
+      for (const double slope : {0.05, 0.08}) {
+        Simulation s = make_sim(law, mu_r, std::atan(slope), {}, {}, dt);
+        const std::int64_t half = static_cast<std::int64_t>(0.5 / dt);
+        s.run(half);
+        const double x0 = s.state().particles.x[0].x, v0 = norm(s.state().particles.v[0]);
+        s.run(half);
+        const double drift = std::fabs(s.state().particles.x[0].x - x0) / 0.5, v1 = norm(s.state().particles.v[0]);
+        std::printf("%s dt %.0e tan %.2f: |v| %.2e, %.2e m/s, mean drift %.2e m/s\n", law, dt, slope, v0,
+                    v1, drift);
+        EXPECT_LT(v0, 1e-9) << law << " dt " << dt << " tan " << slope;
+        EXPECT_LT(v1, 1e-9) << law << " dt " << dt << " tan " << slope;
+        EXPECT_LT(drift, 1e-9) << law << " dt " << dt << " tan " << slope;
+      }
+      const double theta = std::atan(0.2);
+      Simulation s = make_sim(law, mu_r, theta, {}, {}, dt);
+      Fit fit;
+      for (std::int64_t k = 1; k <= static_cast<std::int64_t>(0.5 / dt); ++k) {
+        s.step();
+        const double t = static_cast<double>(k) * dt;
+        if (t > 0.1) fit.add(t, s.state().particles.v[0].x);
+      }
+      const double g = static_gap(theta), arm = std::string(law) == "edem_standard" ? g : kR;
+      const double a_ref = kG * (std::sin(theta) * g - mu_r * std::cos(theta) * arm) * g / (0.4 * kR * kR + g * g);
+      std::printf("%s dt %.0e tan 0.20: acceleration %.5f vs %.5f (err %+.3f %%)\n", law, dt, fit.slope(),
+                  a_ref, 100 * (fit.slope() / a_ref - 1));
+      EXPECT_NEAR(fit.slope() / a_ref, 1.0, 0.005) << law << " dt " << dt;
+    }
 }
 
 // Without rolling resistance the same sphere keeps rolling (guards against a
@@ -153,7 +221,7 @@ TEST(Rolling, EpsdIncline) {
     EXPECT_NEAR(a / a_ref, 1.0, 0.02);
   }
   // and cdt with the same incline below mu_r must not roll downhill either
-  // (its torque opposes the spin; the sphere chatters about rest): < 1 % of
+  // (ConstantTorqueHoldsOnSubcriticalIncline holds it to 1e-9 m/s): < 1 % of
   // the rolling case's 0.5 s speed
   {
     const double theta = std::atan(0.05);
@@ -197,4 +265,184 @@ TEST(Rolling, BeltWallDrivesRollingAtTwoSeventhsOfItsSpeed) {
   EXPECT_NEAR(P.v[0].x / (2.0 / 7.0 * V), 1.0, 0.005);
   EXPECT_NEAR((P.v[0].x - kR * P.omega[0].y) / V, 1.0, 0.005);
   EXPECT_NEAR(s.report().wall_loads[0].force_N.z / (-sphere_mass(kRho, kR) * kG), 1.0, 0.005);
+}
+
+// EPSD's rest/roll threshold is tan(theta) = mu_r (the spring caps at
+// mu_r R* F_n, R* = R against a wall): just below it (0.9 mu_r) the sphere
+// holds (speed < 1e-4 m/s, displacement < 1 % of R after 1 s, as at
+// tan = 0.05), just above (1.1 mu_r) it rolls with the fully mobilised
+// resistance at (5/7) g (sin - mu_r cos) within 2 % (as at tan = 0.2):
+// a threshold at mu_r/2 (R* taken as R/2) or at 2 mu_r would fail one of them.
+TEST(Rolling, EpsdThresholdIsMuR) {
+  const double mu_r = 0.1;
+  {
+    Simulation s = make_sim("epsd", mu_r, std::atan(0.9 * mu_r), {}, {});
+    s.run(50000);
+    const auto& P = s.state().particles;
+    std::printf("epsd tan=0.9 mu_r: v %.3e m/s, displacement %.3e m\n", norm(P.v[0]), std::fabs(P.x[0].x));
+    EXPECT_LT(norm(P.v[0]), 1e-4);
+    EXPECT_LT(std::fabs(P.x[0].x), 0.01 * kR);
+  }
+  {
+    const double theta = std::atan(1.1 * mu_r);
+    Simulation s = make_sim("epsd", mu_r, theta, {}, {});
+    const double dt = s.model().dt_s;
+    Fit fit;
+    for (std::int64_t k = 1; k <= 50000; ++k) {
+      s.step();
+      const double t = static_cast<double>(k) * dt;
+      if (t > 0.3) fit.add(t, s.state().particles.v[0].x);
+    }
+    const double a_ref = 5.0 / 7.0 * kG * (std::sin(theta) - mu_r * std::cos(theta));
+    std::printf("epsd tan=1.1 mu_r: acceleration %.5f vs %.5f (err %+.3f %%)\n", fit.slope(), a_ref,
+                100 * (fit.slope() / a_ref - 1));
+    EXPECT_NEAR(fit.slope() / a_ref, 1.0, 0.02);
+  }
+}
+
+// Absolute against relative rotation: two equal spheres pressed together
+// with F = 1 N between two frictionless walls (gravity off, mu = 0 between
+// the spheres, mu_r = 0.1 between them only), spun about an axis across the
+// line of centres.  Spin-down rate of each, I dw/dt = -T:
+//   turning against each other (w_B = -w_A, rolling on each other):
+//     cdt, edem_rvd     T = mu_r R* F = mu_r F R/2          (relative rotation 2 w, arm R*)
+//     edem_standard     T = mu_r F R_i, R_i = R - delta/2    (each its own w, arm R_i: twice)
+//   turning together (w_B = w_A, no relative rotation):
+//     cdt, edem_rvd     T = 0
+//     edem_standard     T = mu_r F R_i
+// within 0.5 % (0 within 1e-6 of the standard law's rate).
+TEST(Rolling, TwoSpheresSeparateAbsoluteFromRelativeRotation) {
+  const double F = 1.0, mu_r = 0.1, w0 = 10.0, mass = sphere_mass(kRho, kR), I = 0.4 * mass * kR * kR;
+  for (const char* law : {"cdt", "edem_rvd", "edem_standard"})
+    for (const double sense : {-1.0, 1.0}) {
+      Model m;
+      Interaction pp, pw;
+      pp.friction = 0;
+      pp.rolling_friction = mu_r;
+      pw.friction = 0;
+      pw.rolling_friction = 0;
+      m.materials.add(Material{"glass", kE, kNu, kRho}, pw);
+      m.materials.add(rigid_material(), pw);
+      m.materials.set_all_interactions(pw);
+      m.materials.set_interaction(0, 0, pp);
+      m.contact.rolling = law;
+      m.gravity_m_s2 = {0, 0, 0};
+      m.dt_s = 1e-5;
+      m.max_radius_m = kR;
+      m.domain.lo = {-1, -1, -1};
+      m.domain.hi = {1, 1, 1};
+      // static overlaps under F: sphere-sphere (R* = R/2) and sphere-wall (R* = R)
+      const double dp = std::pow(F / (4.0 / 3.0 * m.materials.pair(0, 0).E_star * std::sqrt(kR / 2)), 2.0 / 3.0);
+      const double dw = std::pow(F / (4.0 / 3.0 * m.materials.pair(0, 1).E_star * std::sqrt(kR)), 2.0 / 3.0);
+      const double xw = 2 * kR - 0.5 * dp - dw;
+      m.walls.push_back(Wall::plane("left", {-xw, 0, 0}, {1, 0, 0}, 1));
+      m.walls.push_back(Wall::plane("right", {xw, 0, 0}, {-1, 0, 0}, 1));
+      Simulation s(m, 1);
+      s.add_particle(0, kR, {-(kR - 0.5 * dp), 0, 0}, {}, {0, w0, 0});
+      s.add_particle(0, kR, {kR - 0.5 * dp, 0, 0}, {}, {0, sense * w0, 0});
+      Fit fa, fb;
+      for (int k = 1; k <= 300; ++k) {  // 3 ms: stopping takes >= 4 ms
+        s.step();
+        const auto& P = s.state().particles;
+        const std::size_t a = P.id[0] == 0 ? 0 : 1;
+        fa.add(k * m.dt_s, P.omega[a].y);
+        fb.add(k * m.dt_s, P.omega[1 - a].y);
+      }
+      const double arm = kR - 0.5 * dp;
+      const double T = std::string(law) == "edem_standard" ? mu_r * F * arm : (sense < 0 ? mu_r * F * kR / 2 : 0.0);
+      const double T_std = mu_r * F * arm;
+      std::printf("%s, %s: dw/dt %.3f, %.3f rad/s^2 vs %.3f\n", law, sense < 0 ? "against" : "together",
+                  fa.slope(), fb.slope(), -T / I);
+      EXPECT_NEAR(-fa.slope() * I, T, T > 0 ? 0.005 * T : 1e-6 * T_std) << law << " sense " << sense;
+      // B turns the other way when counter-rotating: its rate has the opposite sign
+      EXPECT_NEAR(-fb.slope() * I, sense * T, T > 0 ? 0.005 * T : 1e-6 * T_std) << law << " sense " << sense;
+    }
+}
+
+// Whether the rolling moment acts back on the wall (the stated choice,
+// ContactModelSpec::rolling_torque_on_walls): a sphere rolling on a fixed
+// plane with cdt; the wall's torque about its point differs between the two
+// settings by exactly the rolling moment mu_r R F_n, and the particle's
+// motion not at all (same state hash).
+TEST(Rolling, RollingTorqueOnWallsIsAStatedChoice) {
+  const double mu_r = 0.05;
+  Vec3 torque[2];
+  std::uint64_t hash[2] = {};
+  double f_n = 0;
+  for (int on = 0; on < 2; ++on) {
+    Model m;
+    Interaction in;
+    in.friction = 0.5;
+    in.rolling_friction = mu_r;
+    m.materials.add(Material{"glass", kE, kNu, kRho}, in);
+    m.materials.add(rigid_material(), in);
+    m.materials.set_all_interactions(in);
+    m.contact.rolling = "cdt";
+    m.contact.rolling_torque_on_walls = on == 1;
+    m.gravity_m_s2 = {0, 0, -kG};
+    m.dt_s = 2e-5;
+    m.max_radius_m = kR;
+    m.domain.lo = {-5, -1, -1};
+    m.domain.hi = {20, 1, 1};
+    m.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}, 1));
+    Simulation s(m, 1);
+    s.add_particle(0, kR, {0, 0, static_gap(0)}, {0.3, 0, 0}, {0, 0.3 / kR, 0});
+    s.run(5000);
+    torque[on] = s.report().wall_loads[0].torque_Nm;
+    f_n = -s.report().wall_loads[0].force_N.z;
+    hash[on] = s.state_hash();
+  }
+  EXPECT_EQ(hash[0], hash[1]) << "the particles' motion does not depend on it";
+  // the sphere rolls along +x (w_y > 0): the moment on it is -y, its reaction on the floor +y
+  EXPECT_NEAR(torque[1].y - torque[0].y, mu_r * kR * f_n, 1e-9 * mu_r * kR * f_n);
+  EXPECT_NEAR(torque[1].x - torque[0].x, 0.0, 1e-12);
+}
+
+// The laws by name in a scenario, the wall-torque choice, and the refusals:
+// a rolling law without friction (a frictionless sphere slides instead of
+// rolling), an unknown name (the message lists the valid ones), a choice that
+// is not a boolean.  One message naming file, line, key, value and fix.
+TEST(RollingLoader, LawsByNameTheWallChoiceAndTheRefusals) {
+  const std::string base = R"(augur: 1
+name: roll
+time: {end_s: 0.01, rayleigh_fraction: 0.2}
+contact: {rolling: edem_standard, rolling_torque_on_walls: false}
+materials:
+  - {name: grains, youngs_modulus_Pa: 5.0e6, poisson_ratio: 0.3, density_kg_m3: 1000}
+interactions:
+  default: {friction: 0.5, restitution: 0.5, rolling_friction: 0.1}
+domain: {lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}
+walls:
+  - {name: box, type: box, material: grains, lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}
+fill:
+  - {name: bed, region: {box: {lo_m: [0, 0, 0], hi_m: [0.02, 0.02, 0.04]}}, count: 50, material: grains,
+     size: {diameter_m: 0.002}}
+)";
+  const app::Scenario sc = app::parse_scenario(base, "roll.yaml");
+  EXPECT_EQ(sc.model.contact.rolling, "edem_standard");
+  EXPECT_FALSE(sc.model.contact.rolling_torque_on_walls);
+  const auto edit = [&](const std::string& from, const std::string& to) {
+    std::string text = base;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  EXPECT_TRUE(app::parse_scenario(edit(", rolling_torque_on_walls: false", ""), "roll.yaml").model.contact.rolling_torque_on_walls)
+      << "the default keeps the reaction";
+  const auto error_of = [&](const std::string& from, const std::string& to) {
+    try {
+      app::parse_scenario(edit(from, to), "roll.yaml");
+    } catch (const app::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string frictionless = error_of("rolling: edem_standard,", "rolling: edem_rvd, tangential: none,");
+  EXPECT_NE(frictionless.find("roll.yaml:4: contact.rolling: 'edem_rvd'; expected rolling: none with tangential: none"),
+            std::string::npos)
+      << frictionless;
+  EXPECT_NE(frictionless.find("needs tangential friction; it takes tangential: mindlin"), std::string::npos) << frictionless;
+  const std::string unknown = error_of("rolling: edem_standard,", "rolling: edem,");
+  EXPECT_NE(unknown.find("contact.rolling: 'edem'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("edem_standard"), std::string::npos) << unknown;
+  const std::string flag = error_of("rolling_torque_on_walls: false", "rolling_torque_on_walls: 2");
+  EXPECT_NE(flag.find("contact.rolling_torque_on_walls: '2'"), std::string::npos) << flag;
 }

@@ -5,8 +5,9 @@
 // Adding a piece: list it in its TypeList here.
 #pragma once
 
-#include <vector>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "dem/contact/registry.hpp"
 #include "dem/forces.hpp"
@@ -20,7 +21,7 @@ struct TypeList {};
 using Normals = TypeList<HertzNormal, HookeNormal>;
 using Dampings = TypeList<RestitutionDamping, NoDamping>;
 using Tangentials = TypeList<MindlinTangential, NoTangential>;
-using Rollings = TypeList<NoRolling, CdtRolling, EpsdRolling>;
+using Rollings = TypeList<NoRolling, CdtRolling, EpsdRolling, EdemStandardRolling, EdemRvdRolling>;
 using Cohesions = TypeList<NoCohesion, SjkrCohesion, JkrCohesion>;
 
 template <class... T>
@@ -28,10 +29,11 @@ std::vector<std::string> names(TypeList<T...>) {
   return {T::kName...};
 }
 
-// (a cohesion piece that does not compose with the normal law is not compiled with it)
+// (a cohesion piece that does not compose with the normal law is not compiled with it, nor
+// rolling resistance without friction)
 template <isa::Path P, bool kTally, class N, class D, class T, class R, class C>
 bool match(const ContactModelSpec& s, ContactKernels& out) {
-  if constexpr (!C::template kComposesWith<N>) {
+  if constexpr (!C::template kComposesWith<N> || (!T::kHasHistory && !std::is_same_v<R, NoRolling>)) {
     (void)s, (void)out;
     return false;
   } else {

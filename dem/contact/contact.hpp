@@ -21,6 +21,10 @@ struct ContactKinematics {
   double r_eff = 0;   // effective radius R* = R_i R_j / (R_i + R_j), or R_i against a wall (m)
   double i_eff = 0;   // effective rotational inertia about the contact point (kg m^2), EPSD only
   double inv_r_sum = 0;  // 1 / (R_i + R_j), 0 against a wall (1/m); pieces with kNeedsRadiusSum only
+  // the rolling laws with a static branch or each particle's own spin (rolling.hpp kNeedsSpin) only:
+  Vec3 w_i, w_j;                 // angular velocities of i and of the other body (rad/s)
+  double arm_i = 0, arm_j = 0;   // centre-to-contact distances (m); arm_j = 0 against a wall
+  double inv_inertia_i = 0, inv_inertia_j = 0;  // 1 / I (1/(kg m^2)); 0 for a wall
 };
 
 // Per-contact memory the engine stores between steps (one slot per contact).
@@ -34,6 +38,7 @@ struct ContactForce {
   Vec3 force;    // total force on i (N)
   Vec3 f_t;      // its tangential part (N), for the torque r x F_t
   Vec3 m_roll;   // rolling-resistance moment on i (N m)
+  Vec3 m_roll_j; // ... on the other body (N m): -m_roll but for edem_standard between particles
   double f_n = 0;  // normal force magnitude, >= 0 or negative in tension (N)
   // energy dissipated over the step (J): normal dashpot, tangential, rolling (dem/model.hpp EnergyLedger)
   double d_n = 0, d_t = 0, d_r = 0;

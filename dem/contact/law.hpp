@@ -29,6 +29,9 @@ struct ContactLaw {
   static_assert(kCohesionHistory <= 1, "the engine stores at most one double per contact for the cohesion piece");
   static constexpr bool kTension = Cohesion::kTension;  // contacts persist at negative overlap
   static constexpr bool kNeedsInertia = std::is_same_v<Rolling, EpsdRolling>;
+  static constexpr bool kHasRolling = !std::is_same_v<Rolling, NoRolling>;
+  static constexpr bool kNeedsSpin = Rolling::kNeedsSpin;  // ContactKinematics' w_i, w_j, arms, inverse inertias
+  static_assert(Tangential::kHasHistory || std::is_same_v<Rolling, NoRolling>, "rolling resistance needs friction");
   static constexpr bool kNeedsRadiusSum = Cohesion::kNeedsRadiusSum;
 
   // Force and moments on i for one contact; updates the contact's history.
@@ -56,16 +59,14 @@ struct ContactLaw {
       // force's work (Mindlin with an overlap-dependent S_t): counted against the dissipation
       d_t += Cohesion::template spring_drop<Normal>(0.5 * xi2, cn, k, v_n, dt);
     }
-    // rolling resistance
-    Vec3 m_roll;
-    double d_r = 0;
-    // (its limit mu_r R* F_n, like the Coulomb limit, on the normal load: the elastic normal force, or
-    // the cohesion piece's, cohesion.hpp)
-    if constexpr (!std::is_same_v<Rolling, NoRolling>) m_roll = Rolling::moment(c, k, cn.f_load, no.s_n, dt, h.m_roll, d_r);
+    // rolling resistance (its limit mu_r R* F_n, like the Coulomb limit, on the normal load: the
+    // elastic normal force, or the cohesion piece's, cohesion.hpp)
+    RollingOut ro;
+    if constexpr (kHasRolling) ro = Rolling::moment(c, k, f_t, cn.f_load, no.s_n, dt, h.m_roll);
     // dashpot power c_n v_n^2, v_n advanced to the end of the step by this contact's half kick
     double d_n = c_n * v_n * (v_n + (0.5 * dt) * k.inv_m_eff * f_n) * dt;
     if constexpr (kTension) d_n += cn.d_jump;  // the jump of the force at formation (cohesion.hpp)
-    return {f_n * k.n + f_t, f_t, m_roll, f_n, d_n, d_t, d_r};
+    return {f_n * k.n + f_t, f_t, ro.m_i, ro.m_j, f_n, d_n, d_t, ro.d};
   }
 
   // A contact in tension that broke this step: no force; the energy its springs

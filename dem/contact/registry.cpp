@@ -62,7 +62,12 @@ std::string problem(const ContactModelSpec& s, TypeList<C...>) {
 }
 }  // namespace detail
 
-std::string composition_problem(const ContactModelSpec& spec) { return detail::problem(spec, detail::Cohesions{}); }
+std::string composition_problem(const ContactModelSpec& spec) {
+  if (spec.rolling != NoRolling::kName && spec.tangential == NoTangential::kName)
+    return "the rolling law '" + spec.rolling + "' needs tangential friction; it takes tangential: " +
+           MindlinTangential::kName;
+  return detail::problem(spec, detail::Cohesions{});
+}
 
 ContactKernels find_contact_kernels(const ContactModelSpec& spec, isa::Path path) {
   check("normal", spec.normal, normal_law_names());

@@ -1,7 +1,21 @@
-// Rolling resistance, after Ai, Chen, Rotter & Ooi, "Assessment of rolling
-// resistance models in discrete element simulations", Powder Technology 206
-// (2011) 269-282.  omega_r is the relative angular velocity omega_i - omega_j
-// projected on the tangent plane (twisting is not resisted).
+// Rolling resistance.  The codes define it differently (docs/validation/
+// rolling_friction.md has the table of which Augur law and mu_r reproduce
+// each code's):
+//   cdt            Ai, Chen, Rotter & Ooi, "Assessment of rolling resistance models in
+//                  discrete element simulations", Powder Technology 206 (2011) 269-282,
+//                  model A; LIGGGHTS `rolling_friction cdt`: the relative rotation, arm R*
+//   epsd           the same paper's model C (EDEM "type C", LIGGGHTS `epsd`)
+//   edem_standard  EDEM's default "standard rolling friction": each particle's own
+//                  angular velocity, arm R_i (its centre-to-contact distance)
+//   edem_rvd       EDEM's "RVD" (relative velocity dependent): the relative rotation, arm R*,
+//                  against geometry the particle's own angular velocity
+// omega_r is the relative angular velocity omega_i - omega_j (omega_j: the
+// other particle's, or the wall's) projected on the tangent plane.
+// Each law returns the moments on i and on the other body and the energy it
+// dissipated over the step; whether a wall feels its moment is the kernel's
+// choice (ContactModelSpec::rolling_torque_on_walls).  Every law but none
+// needs tangential friction (registry.cpp: rolling on frictionless spheres
+// is not composed).
 #pragma once
 
 #include <cmath>
@@ -11,33 +25,134 @@
 
 namespace augur::dem {
 
+struct RollingOut {
+  Vec3 m_i, m_j;  // moments on i and on the other body (N m)
+  double d = 0;   // dissipated over the step (J)
+};
+
 struct NoRolling {
   static constexpr const char* kName = "none";
   static constexpr bool kHasHistory = false;
-  static Vec3 moment(const PairCoeffs&, const ContactKinematics&, double, double, double, Vec3*, double& dissipated) {
-    dissipated = 0;
+  static constexpr bool kNeedsSpin = false;
+  static RollingOut moment(const PairCoeffs&, const ContactKinematics&, const Vec3&, double, double, double, Vec3*) {
     return {};
   }
   static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
 };
 
-// Model A, constant directional torque (CDT):
-//   M_r = -mu_r R* F_n omega_r / |omega_r|
-// A sphere rolling on a flat wall decelerates at (5/7) mu_r g.  The torque
-// does not vanish at rest, so a resting contact chatters at the step scale
-// (the known defect of model A; use EPSD for static beds).
-// Dissipated over the step: -M_r.omega_r dt.
+namespace rolling_detail {
+
+inline Vec3 tangential_part(const Vec3& w, const Vec3& n) { return w - dot(w, n) * n; }
+
+// A constant torque of magnitude M against the rotation w, with a static
+// branch: a torque that would reverse w within a step stops it instead.
+//   wdot_f  the rate of change of w this contact's friction force gives alone (rad/s^2)
+//   mob     dw/dt per N m of this torque (1/(kg m^2))
+// Static (what holds w at rest, if within M):
+//   T_s = -(wdot_f + g w / dt) / mob,   |T_s| <= M
+// cancels the contact's own friction torque and takes the fraction g of w
+// off per step: g = 1/8 keeps the sum over a particle's contacts below the
+// stability bound 2 for up to 16 contacts (g = 1 per contact would overshoot
+// and chatter).  Beyond M the dynamic branch T = -M w/|w| (w = 0: along T_s).
+// A sphere on an incline below the critical slope then holds still (w decays
+// to 0, the torque balancing its friction's exactly), where plain model A
+// chatters about rest and creeps at O(dt).
+// w_end = w + dt/2 mob T: the rotation at the end of the step through the
+// torque's own half kick (the velocity its work is done at, as for friction).
+inline constexpr double kStaticGain = 0.125;
+inline Vec3 limited_torque(const Vec3& w, const Vec3& wdot_f, double mob, double M, double dt, Vec3& w_end) {
+  const double inv_mob = mob > 0.0 ? 1.0 / mob : 0.0;
+  const Vec3 held = -inv_mob * (wdot_f + (dt > 0.0 ? kStaticGain / (dt > 0.0 ? dt : 1.0) : 0.0) * w);  // dt = 0: forces without a step
+  const double h2 = norm2(held), w2 = norm2(w);
+  const Vec3 dir = w2 > 0.0 ? (-1.0 / std::sqrt(w2 > 0.0 ? w2 : 1.0)) * w : (1.0 / std::sqrt(h2 > 0.0 ? h2 : 1.0)) * held;
+  const bool stuck = h2 <= M * M;
+  const Vec3 dyn = M * dir;
+  const Vec3 t{stuck ? held.x : dyn.x, stuck ? held.y : dyn.y, stuck ? held.z : dyn.z};
+  w_end = w + (0.5 * dt * mob) * t;
+  return t;
+}
+
+// the relative form (cdt, edem_rvd): T on i, -T on the other body, against the
+// tangential part of w (omega_i - omega_j, or against a wall the chosen rotation)
+inline RollingOut relative(double mu_r, const ContactKinematics& k, const Vec3& w_full, const Vec3& f_t, double f_load,
+                           double dt) {
+  const Vec3 w = tangential_part(w_full, k.n);
+  const Vec3 fxn = cross(f_t, k.n);  // friction's torque per arm, on i and on j alike
+  const Vec3 wdot_f = (k.arm_i * k.inv_inertia_i - k.arm_j * k.inv_inertia_j) * fxn;
+  const double mob = k.inv_inertia_i + k.inv_inertia_j;
+  const double M = mu_r * k.r_eff * (f_load > 0.0 ? f_load : 0.0);
+  Vec3 w_end;
+  const Vec3 t = limited_torque(w, wdot_f, mob, M, dt, w_end);
+  return {t, -1.0 * t, -dot(t, w_end) * dt};
+}
+
+}  // namespace rolling_detail
+
+// Model A, constant directional torque (CDT), Ai et al. (2011), LIGGGHTS cdt:
+//   M_r = -mu_r R* F_n omega_r / |omega_r|       on i; -M_r on the other body
+// with the static branch of rolling_detail::limited_torque.  A sphere rolling
+// on a flat wall decelerates at (5/7) mu_r g; on an incline it holds for
+// tan(theta) < mu_r and rolls at (5/7) g (sin(theta) - mu_r cos(theta)) above.
+// Dissipated over the step: -M_r.omega_r' dt (omega_r' at the end of the step).
 struct CdtRolling {
   static constexpr const char* kName = "cdt";
   static constexpr bool kHasHistory = false;
-  static Vec3 moment(const PairCoeffs& c, const ContactKinematics& k, double f_n, double, double dt, Vec3*,
-                     double& dissipated) {
-    Vec3 w = k.w_rel - dot(k.w_rel, k.n) * k.n;
-    const double w2 = norm2(w);
-    dissipated = 0;
-    if (w2 == 0.0 || f_n <= 0.0) return {};
-    dissipated = c.mu_roll * k.r_eff * f_n * std::sqrt(w2) * dt;
-    return (-c.mu_roll * k.r_eff * f_n / std::sqrt(w2)) * w;
+  static constexpr bool kNeedsSpin = true;
+  static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
+                           double dt, Vec3*) {
+    return rolling_detail::relative(c.mu_roll, k, k.w_rel, f_t, f_load, dt);
+  }
+  static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
+};
+
+// EDEM's RVD rolling friction (Altair EDEM help, "RVD Rolling Friction Model"):
+// model A with the relative rotation of two particles and R*; against
+// geometry the particle's own omega_i (EDEM: v_t = R_i omega_i x n), so a
+// particle riding a turning drum is braked against its absolute spin.
+// (EDEM's help prints tau_j = tau_i; Augur applies the reaction -tau_i.)
+// Static branch as cdt.
+struct EdemRvdRolling {
+  static constexpr const char* kName = "edem_rvd";
+  static constexpr bool kHasHistory = false;
+  static constexpr bool kNeedsSpin = true;
+  static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
+                           double dt, Vec3*) {
+    const bool wall = k.arm_j == 0.0;
+    const Vec3 w{wall ? k.w_i.x : k.w_rel.x, wall ? k.w_i.y : k.w_rel.y, wall ? k.w_i.z : k.w_rel.z};
+    RollingOut out = rolling_detail::relative(c.mu_roll, k, w, f_t, f_load, dt);
+    // against a wall the moment acts on omega_i, its reaction on the wall's rotation w_j: the
+    // loss is -M.(omega_i' - w_j) dt, relative() counted -M.omega_i' dt
+    if (wall) out.d += dot(out.m_i, k.w_j) * dt;
+    return out;
+  }
+  static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
+};
+
+// EDEM's standard rolling friction (Altair EDEM help, "Standard Rolling Friction Model"):
+//   tau_i = -mu_r F_n R_i omega_i / |omega_i|,  tau_j = -mu_r F_n R_j omega_j / |omega_j|
+// each particle braked against its own angular velocity (the whole vector,
+// spin about the normal too), R_i its centre-to-contact distance; the two
+// torques are independent (no reaction: angular momentum is not conserved,
+// as in EDEM).  Against a wall, the wall's reaction is -tau_i.  Twice the cdt
+// torque for equal spheres rolling on each other (R_i = 2 R*), and a torque on
+// two spheres turning together, where the relative laws give none.  Static
+// branch per particle as cdt.  Dissipated: -(tau_i.omega_i' + tau_j.omega_j') dt.
+struct EdemStandardRolling {
+  static constexpr const char* kName = "edem_standard";
+  static constexpr bool kHasHistory = false;
+  static constexpr bool kNeedsSpin = true;
+  static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
+                           double dt, Vec3*) {
+    using rolling_detail::limited_torque;
+    const double load = c.mu_roll * (f_load > 0.0 ? f_load : 0.0);
+    const Vec3 fxn = cross(f_t, k.n);
+    Vec3 wi_end, wj_end;
+    const Vec3 ti = limited_torque(k.w_i, (k.arm_i * k.inv_inertia_i) * fxn, k.inv_inertia_i, load * k.arm_i, dt, wi_end);
+    const Vec3 tj_own = limited_torque(k.w_j, (k.arm_j * k.inv_inertia_j) * fxn, k.inv_inertia_j, load * k.arm_j, dt, wj_end);
+    const bool wall = k.arm_j == 0.0;
+    const Vec3 tj{wall ? -ti.x : tj_own.x, wall ? -ti.y : tj_own.y, wall ? -ti.z : tj_own.z};
+    const Vec3 wj{wall ? k.w_j.x : wj_end.x, wall ? k.w_j.y : wj_end.y, wall ? k.w_j.z : wj_end.z};
+    return {ti, tj, -(dot(ti, wi_end) + dot(tj, wj)) * dt};
   }
   static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
 };
@@ -46,7 +161,7 @@ struct CdtRolling {
 //   k_r  = 2.25 S_n mu_r^2 R*^2                       rolling stiffness (S_n: normal tangent stiffness)
 //   M_k <- rotate(M_k) - k_r omega_r dt,  |M_k| <= M_m = mu_r R* F_n   spring, capped (plastic)
 //   M_d  = -eta_r 2 sqrt(I_r k_r) omega_r             dashpot, off once the spring is at M_m
-//   M_r  = M_k + M_d
+//   M_r  = M_k + M_d                                  on i; -M_r on the other body
 // I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1 (Ai et al. eq. 14).
 // A sphere on an incline stays at rest for tan(theta) < mu_r and rolls above.
 // Dissipated over the step (as for the tangential spring, U_r = |M_k|^2 / (2 k_r)):
@@ -55,8 +170,9 @@ struct CdtRolling {
 struct EpsdRolling {
   static constexpr const char* kName = "epsd";
   static constexpr bool kHasHistory = true;
-  static Vec3 moment(const PairCoeffs& c, const ContactKinematics& k, double f_n, double s_n, double dt,
-                     Vec3* m_k, double& dissipated) {
+  static constexpr bool kNeedsSpin = false;
+  static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3&, double f_n, double s_n,
+                           double dt, Vec3* m_k) {
     Vec3& mk = *m_k;
     rotate_into_tangent_plane(mk, k.n);
     const double mk2_old = norm2(mk);
@@ -67,12 +183,12 @@ struct EpsdRolling {
     const double mk2 = norm2(mk);
     if (mk2 >= m_max * m_max) {  // fully mobilised: plastic, no dashpot
       if (mk2 > 0.0) mk *= m_max / std::sqrt(mk2);
-      dissipated = -dot(mk, w) * dt - (kr > 0.0 ? 0.5 * (norm2(mk) - mk2_old) / kr : 0.0);
-      return mk;
+      const double d = -dot(mk, w) * dt - (kr > 0.0 ? 0.5 * (norm2(mk) - mk2_old) / kr : 0.0);
+      return {mk, -1.0 * mk, d};
     }
     const double cr = c.rolling_damping * 2.0 * std::sqrt(k.i_eff * kr);
-    dissipated = cr * norm2(w) * dt;
-    return mk - cr * w;
+    const Vec3 m = mk - cr * w;
+    return {m, -1.0 * m, cr * norm2(w) * dt};
   }
   static double energy(const PairCoeffs& c, double s_n, double r_eff, const Vec3* m_k) {
     const double kr = 2.25 * s_n * c.mu_roll * c.mu_roll * r_eff * r_eff;
