@@ -625,53 +625,57 @@ class Runner {
     double in_J = 0, out_J = 0;
     double residual_J = 0;  // in - out
     double gross_J = 0;     // the sum of the terms' magnitudes: the energy exchanged
+    double dissipated_J = 0;  // the sum of the loss terms (motor, gears, bearings, parts, contacts)
   };
   Balance energy_balance(const std::function<double(const std::string&)>& start) const {
     const dem::Energies e = sim_->energies();
     const dem::EnergyLedger& E = sim_->state().energy;
     Balance b;
-    auto term = [&b](bool in, const std::string& key, double v) {
+    enum class Kind { in, loss, change };  // a loss is dissipated; a change is stored or carried out
+    auto term = [&b](Kind kind, const std::string& key, double v) {
+      const bool in = kind == Kind::in;
       (in ? b.in : b.out).push_back({key, v});
       (in ? b.in_J : b.out_J) += v;
       b.gross_J += std::fabs(v);
+      if (kind == Kind::loss) b.dissipated_J += v;
     };
     if (coupling_) {
       const machine::ShaftTrainEnergy en = train_->energy();
       if (sc_.machine->drive == DriveKind::speed) {
-        term(true, "drive_work_J", en.motor_work_J - start("motor_work_J"));
+        term(Kind::in, "drive_work_J", en.motor_work_J - start("motor_work_J"));
       } else {
-        term(true, "electrical_J", electrical_J_ - start("electrical_energy_J"));
-        term(false, "motor_loss_J", motor_loss_J_ - start("motor_loss_J"));
+        term(Kind::in, "electrical_J", electrical_J_ - start("electrical_energy_J"));
+        term(Kind::loss, "motor_loss_J", motor_loss_J_ - start("motor_loss_J"));
         if (const auto* dc = std::get_if<machine::DcMotor>(&sc_.machine->motor.motor))  // armature inductance, 0 at the start
-          term(false, "motor_magnetic_J", 0.5 * dc->L_armature_H * drive_state_.dc.current_A * drive_state_.dc.current_A);
+          term(Kind::change, "motor_magnetic_J", 0.5 * dc->L_armature_H * drive_state_.dc.current_A * drive_state_.dc.current_A);
       }
-      term(false, "gear_loss_J", en.gear_loss_J - start("gear_loss_J"));
-      term(false, "bearing_loss_J", en.bearing_loss_J - start("bearing_loss_J"));
-      term(false, "coupling_loss_J", en.coupling_damping_loss_J + en.clutch_slip_loss_J - start("coupling_loss_J"));
-      term(false, "coupling_lag_J", coupling_->coupling_lag_J() - start("coupling_lag_J"));
-      term(false, "drive_train_kinetic_change_J", en.kinetic_J - start("train_kinetic_J"));
-      term(false, "coupling_spring_change_J", en.coupling_elastic_J - start("coupling_elastic_J"));
-      for (const machine::Channel& c : train_->energy_terms()) term(false, c.name, c.value - start(c.name));  // the parts'
+      term(Kind::loss, "gear_loss_J", en.gear_loss_J - start("gear_loss_J"));
+      term(Kind::loss, "bearing_loss_J", en.bearing_loss_J - start("bearing_loss_J"));
+      term(Kind::loss, "coupling_loss_J", en.coupling_damping_loss_J + en.clutch_slip_loss_J - start("coupling_loss_J"));
+      term(Kind::change, "coupling_lag_J", coupling_->coupling_lag_J() - start("coupling_lag_J"));
+      term(Kind::change, "drive_train_kinetic_change_J", en.kinetic_J - start("train_kinetic_J"));
+      term(Kind::change, "coupling_spring_change_J", en.coupling_elastic_J - start("coupling_elastic_J"));
+      for (const machine::Channel& c : train_->energy_terms()) term(Kind::loss, c.name, c.value - start(c.name));  // the parts' losses
     }
     double walls = 0;  // prescribed moving walls; the coupled wall's work is the drive train's
     for (std::size_t w = 0; w < sc_.model.walls.size(); ++w)
       if (!coupling_ || w != coupling_->params().wall)
         walls += E.wall_work_J[w] - start("wall." + sc_.model.walls[w].name + ".work_J");
-    term(true, "moving_walls_J", walls);
-    term(true, "inserted_particles_J", E.inserted_J - start("particle_energy_inserted_J"));
+    term(Kind::in, "moving_walls_J", walls);
+    term(Kind::in, "inserted_particles_J", E.inserted_J - start("particle_energy_inserted_J"));
     // each term a sum of changes, so that a balance over no time is exactly zero
-    term(false, "contact_normal_damping_J",
+    term(Kind::loss, "contact_normal_damping_J",
          (E.pair_normal_J - start("dissipated_pair_normal_J")) + (E.wall_normal_J - start("dissipated_wall_normal_J")));
-    term(false, "contact_tangential_J", (E.pair_tangential_J - start("dissipated_pair_tangential_J")) +
+    term(Kind::loss, "contact_tangential_J", (E.pair_tangential_J - start("dissipated_pair_tangential_J")) +
                                             (E.wall_tangential_J - start("dissipated_wall_tangential_J")));
-    term(false, "contact_rolling_J",
+    term(Kind::loss, "contact_rolling_J",
          (E.pair_rolling_J - start("dissipated_pair_rolling_J")) + (E.wall_rolling_J - start("dissipated_wall_rolling_J")));
-    term(false, "particle_kinetic_change_J",
+    term(Kind::change, "particle_kinetic_change_J",
          (e.kinetic_translational_J - start("kinetic_energy_J")) + (e.kinetic_rotational_J - start("rotational_energy_J")));
-    term(false, "particle_potential_change_J", e.gravitational_J - start("potential_energy_J"));
-    term(false, "particle_elastic_change_J", e.elastic_J - start("elastic_energy_J"));
-    term(false, "discharged_particles_J", E.discharged_J - start("particle_energy_discharged_J"));
-    term(false, "lost_particles_J", E.lost_J - start("particle_energy_lost_J"));
+    term(Kind::change, "particle_potential_change_J", e.gravitational_J - start("potential_energy_J"));
+    term(Kind::change, "particle_elastic_change_J", e.elastic_J - start("elastic_energy_J"));
+    term(Kind::change, "discharged_particles_J", E.discharged_J - start("particle_energy_discharged_J"));
+    term(Kind::change, "lost_particles_J", E.lost_J - start("particle_energy_lost_J"));
     b.residual_J = b.in_J - b.out_J;
     return b;
   }
@@ -686,7 +690,8 @@ class Runner {
       return i < t.rows.front().size() ? t.rows.front()[i] : 0.0;
     };
     Balance b = energy_balance(start);
-    const double scale = std::max(std::fabs(b.in_J), std::fabs(b.out_J));
+    // a scale that exists also for a closed system (no input): the larger of the input and the dissipation
+    const double scale = std::max(std::fabs(b.in_J), std::fabs(b.dissipated_J));
     u.tallied = true;
     u.window_start_s = start("time_s");
     u.window_end_s = sim_->state().time_s;

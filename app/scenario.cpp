@@ -586,6 +586,11 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
       wall = dem::Wall::from_mesh(name, mesh, mat);
       wall.moment_point = {};
     }
+    if (wall.kind == dem::Wall::Kind::mesh)
+      wall.smooth_angle_deg = w.num("smooth_angle_deg", dem::kDefaultSmoothAngleDeg,
+                                    "an angle in degrees in [0, 90): contacts whose normals lie within it of a nearer "
+                                    "one's touch one smooth surface and count once (0: every face contact counts)",
+                                    [](double a) { return a >= 0 && a < 90; });
     wall.moment_point = w.vec3("moment_point_m", wall.moment_point);
     wall.motion = read_motion(w);
     w.finish();

@@ -85,7 +85,7 @@ struct EnergyBalanceSummary {
   double window_start_s = 0, window_end_s = 0;
   std::vector<EnergyTerm> in, out;
   double total_in_J = 0, total_out_J = 0, residual_J = 0;
-  double relative_residual = 0;      // residual / max(|in|, |out|)
+  double relative_residual = 0;      // residual / max(|in|, dissipated): a scale also without input
   double exchanged_J = 0;            // the sum of the terms' magnitudes
   double residual_of_exchanged = 0;  // residual / exchanged
 };

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "dem/contact/law.hpp"
 #include "dem/isa.hpp"
@@ -239,7 +241,8 @@ void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::
     // periodic translations of the domain, mesh frame (this step's): seams of a mesh spanning the period
     const Workspace::WallShifts& sh = ws.wall_shifts[wi];
     const double radius = Law::kTension ? R + ws.contact_reach_m : R;
-    resolve_mesh_contacts(*w.mesh, c_B, radius, &L.feature[k], n, me.cps.data(), me.accepted.data(), sh.shift, sh.count);
+    resolve_mesh_contacts(*w.mesh, c_B, radius, &L.feature[k], n, me.cps.data(), me.accepted.data(), ws.wall_cos_smooth[wi],
+                          sh.shift, sh.count);
     carry_patch_history(L, static_cast<std::size_t>(k), static_cast<std::size_t>(kend), me.accepted.data());
     for (int q = 0; q < n; ++q) {
       const std::size_t entry = static_cast<std::size_t>(k + q);
@@ -283,6 +286,7 @@ void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::
 inline void prepare_walls(const Model& model, const State& st, Workspace& ws) {
   const std::size_t nw = model.walls.size();
   ws.wall_moment_point.resize(nw);
+  ws.wall_cos_smooth.resize(nw);
   ws.wall_shifts.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) {
     const WallState& s = st.walls[w];
@@ -290,6 +294,8 @@ inline void prepare_walls(const Model& model, const State& st, Workspace& ws) {
     ws.wall_moment_point[w] = q.w != 1.0 || q.x != 0.0 || q.y != 0.0 || q.z != 0.0
                                   ? s.X_WB.to_world(model.walls[w].moment_point)
                                   : s.X_WB.p + model.walls[w].moment_point;
+    const double smooth = model.walls[w].smooth_angle_deg;
+    ws.wall_cos_smooth[w] = smooth > 0 ? std::cos(smooth * (std::numbers::pi / 180)) : 2.0;
     Workspace::WallShifts& sh = ws.wall_shifts[w];
     sh.count = 0;
     if (model.walls[w].kind != Wall::Kind::mesh || !model.domain.any_periodic()) continue;

@@ -14,6 +14,22 @@
 // A sphere resting on a triangulated plane therefore has one contact wherever
 // it sits, with the plane's normal and overlap, and a sphere hitting an edge
 // or vertex of a flat patch rebounds as from the plane.
+//   smooth of the contacts kept, one whose normal is within the wall's
+//          smooth angle (default 30 deg) of a nearer one's is dropped: both touch one smooth surface,
+//          the facets of a triangulated concave curve (a trough, a drum's inside).
+// Why: at a shallow concave crease of bend phi, the second facet's closest
+// point enters its face while the sphere is still at depth ~delta in the
+// first, so counting both made a second contact appear (and vanish) with a
+// finite overlap as the sphere crossed that border: a jump of the elastic
+// energy, made each time a particle slid across a crease (the screw
+// conveyor's energy residual grew with the housing's triangle count:
+// +2 % / -9 % / -26 % of its input at 16 / 8 / 4 mm triangle edges, turned
+// at a set speed without rolling resistance, Rayleigh fraction 0.1).  Keeping only the
+// nearest switches where the two are equidistant: the overlap and the energy
+// are continuous, the normal turns by phi.  A sharper crease keeps a contact
+// per face: there the second contact starts at zero overlap for any overlap
+// below R (1 - cos phi), 13 % of R at 30 deg (a flight on its shaft at 90 deg,
+// a box corner).
 #pragma once
 
 #include <algorithm>
@@ -73,9 +89,37 @@ inline bool seam_feature_is_minimum(const TriMesh& mesh, const Vec3& c_B, const 
   return true;
 }
 
+// Of the accepted contacts, drops each one whose normal lies within the
+// smooth angle (cos_smooth: its cosine) of a nearer accepted one's (ties: the larger triangle index
+// goes), compared with the contacts as accepted before any is dropped, so that
+// the result does not depend on the candidates' order; returns the count left.
+// A centre on the surface (distance 0) has no normal of its own and is kept.
+inline int keep_nearest_per_smooth_patch(const Vec3& c_B, const std::int32_t* tris, int n, const ClosestPoint* cps,
+                                         std::uint8_t* accepted, int count, double cos_smooth) {
+  constexpr std::uint8_t kDropped = 2;  // accepted before, dropped now
+  for (int k = 0; k < n; ++k) {
+    if (!accepted[k] || !(cps[k].dist2 > 0)) continue;
+    const Vec3 nk = (1.0 / std::sqrt(cps[k].dist2)) * (c_B - cps[k].point);
+    for (int q = 0; q < n; ++q) {
+      if (q == k || !accepted[q] || !(cps[q].dist2 > 0)) continue;
+      const bool nearer = cps[q].dist2 < cps[k].dist2 || (cps[q].dist2 == cps[k].dist2 && tris[q] < tris[k]);
+      if (!nearer) continue;
+      const Vec3 nq = (1.0 / std::sqrt(cps[q].dist2)) * (c_B - cps[q].point);
+      if (dot(nk, nq) > cos_smooth) {
+        accepted[k] = kDropped;
+        --count;
+        break;
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k) accepted[k] = accepted[k] == kDropped ? 0 : accepted[k];
+  return count;
+}
+
 }  // namespace mesh_contact_detail
 
-// tris: candidate triangles, ascending; c_B: sphere centre in the mesh frame.
+// tris: candidate triangles, ascending; c_B: sphere centre in the mesh frame;
+// cos_smooth: the cosine of the wall's smooth angle (> 1: every face contact counts).
 // Fills cps[k] for every candidate and sets accepted[k]; returns the count accepted.
 //
 // Periodic domains: `shifts` are the periodic translations (mesh frame) under
@@ -89,7 +133,8 @@ inline bool seam_feature_is_minimum(const TriMesh& mesh, const Vec3& c_B, const 
 // its periodic image: up to twice the normal force.
 // (inline: the contact kernels inline it into each instruction-set clone, dem/isa.hpp)
 inline int resolve_mesh_contacts(const TriMesh& mesh, const Vec3& c_B, double radius, const std::int32_t* tris, int n,
-                                 ClosestPoint* cps, std::uint8_t* accepted, const Vec3* shifts = nullptr, int nshifts = 0) {
+                                 ClosestPoint* cps, std::uint8_t* accepted, double cos_smooth, const Vec3* shifts = nullptr,
+                                 int nshifts = 0) {
   using namespace mesh_contact_detail;
   const double r2 = radius * radius;
   // a candidate whose plane is farther than the radius cannot touch, and then
@@ -128,6 +173,7 @@ inline int resolve_mesh_contacts(const TriMesh& mesh, const Vec3& c_B, double ra
       ++count;
     }
   }
+  if (count > 1 && cos_smooth <= 1) count = keep_nearest_per_smooth_patch(c_B, tris, n, cps, accepted, count, cos_smooth);
   return count;
 }
 

@@ -168,6 +168,7 @@ struct Workspace {
     int count = 0;
   };
   std::vector<Vec3> wall_moment_point;
+  std::vector<double> wall_cos_smooth;  // cosine of each mesh wall's smooth angle (> 1: none)
   std::vector<WallShifts> wall_shifts;
   // the drift's chunks: largest squared displacement and particles leaving, per chunk
   std::vector<double> drift_d2;

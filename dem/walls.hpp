@@ -31,6 +31,9 @@ struct WallMotion {
   double start_s = 0;         // motion begins at this time
 };
 
+// a mesh wall's smooth angle (Wall::smooth_angle_deg), degrees
+inline constexpr double kDefaultSmoothAngleDeg = 30;
+
 struct Wall {
   enum class Kind { plane, cylinder, mesh };
   std::string name;
@@ -47,6 +50,9 @@ struct Wall {
   double extent_lo = -1e300, extent_hi = 1e300;  // axial extent measured from axis_point (m)
   // mesh
   std::shared_ptr<const TriMesh> mesh;
+  // contacts whose normals lie within this angle of a nearer one's touch one smooth
+  // surface and count once (dem/mesh_contact.hpp); 0: every face contact counts
+  double smooth_angle_deg = kDefaultSmoothAngleDeg;
   WallMotion motion;
   Vec3 moment_point;          // torque reference point, body frame (m)
 

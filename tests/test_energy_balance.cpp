@@ -317,7 +317,13 @@ TEST(EnergyBalance, InductionMotorDrivenDrumClosesWithinOnePercent) {
   EXPECT_GT(out["motor_loss_J"].as<double>(), 0.1 * in);
   EXPECT_GT(dem, 0.02 * in) << "the contacts take a part the bound resolves";
   EXPECT_LT(std::fabs(residual), 0.01 * in) << "in " << in << " residual " << residual;
-  const double scale = std::max(std::fabs(in), std::fabs(b["total_out_J"].as<double>()));  // the documented definition
+  // the documented definition: the residual over the larger of the input and the dissipation (the loss terms)
+  double dissipated = 0;
+  for (const auto& kv : out) {
+    const std::string k = kv.first.as<std::string>();
+    if (k.starts_with("contact_") || k.ends_with("loss_J")) dissipated += kv.second.as<double>();
+  }
+  const double scale = std::max(std::fabs(in), std::fabs(dissipated));
   EXPECT_NEAR(b["relative_residual"].as<double>(), residual / scale, 1e-12);
   // the DEM side alone, from the series
   auto change = [&](const char* name) {
@@ -393,4 +399,48 @@ TEST(EnergyBalance, EveryDriveTrainPartOnClosesWithinOnePercent) {
     std::printf("energy balance, every part on (%s coupling): in %.6g J, parts %.4g J, residual %.3g (%.2e)\n",
                 rigid ? "rigid" : "torsional", in, taken, residual, residual / in);
   }
+}
+
+#include "app/case.hpp"
+
+// Issue 10 item 2: the screw conveyor's energy balance converges with the step.
+// screw_startup_dol (coupled drive, rolling cdt, inlet and outlet) to 0.6 s: the
+// fill settles, the motor starts at 0.15 s.  The DEM side's residual (the shaft's
+// work and the inserted particles' energy against the contact dissipation, the
+// particles' energy change and what the outlet took, from the series) must keep
+// its sign and fall to at most 0.6 of itself when the step halves (first order).
+// Before the smooth-angle rule (dem/mesh_contact.hpp) it did not: a second
+// contact appearing with a finite overlap at each shallow crease of the
+// triangulated trough made energy, a constant that summed with the first-order
+// error to -0.43 % / -0.9 % / -1.45 % of the input at Rayleigh fractions
+// 0.2 / 0.1 / 0.05 (2.5 s).  Measured now (2.5 s): +9.5 % and +4.4 % of the DEM's
+// input at 0.2 and 0.1.  The issue's goal, below 0.5 % at the default step, is
+// not met: the remaining first-order error is the contact tally's estimate of the
+// step's mean sliding velocity from the contact's own half kick
+// (docs/validation/energy_balance.md).
+TEST(EnergyBalance, ScrewResidualConvergesWithTheStep) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_startup_dol.yaml";
+  double rel[2] = {0, 0};
+  for (const int half : {0, 1}) {
+    augur::app::Case c = augur::app::Case::load(
+        file, {"time.end_s=0.6", "output.snapshot_interval_s=0", half ? "time.rayleigh_fraction=0.1" : "time.rayleigh_fraction=0.2"});
+    augur::app::RunControl rc;
+    rc.threads = 1;
+    rc.log = nullptr;
+    const augur::app::Result r = augur::app::run(c, rc);
+    ASSERT_EQ(r.status(), augur::app::RunStatus::completed);
+    auto change = [&](const char* name) {
+      const std::vector<double>& v = r.series[name];
+      return v.back() - v.front();
+    };
+    const double in = -change("dem_work_on_shaft_J") + change("particle_energy_inserted_J");
+    const double out = change("kinetic_energy_J") + change("rotational_energy_J") + change("potential_energy_J") +
+                       change("elastic_energy_J") + change("dissipated_J") + change("particle_energy_discharged_J");
+    rel[half] = (in - out) / in;
+    std::printf("screw_startup_dol to 0.6 s, Rayleigh fraction %.1f: DEM input %.4f J, residual %+.3f %% of it\n",
+                half ? 0.1 : 0.2, in, 100 * rel[half]);
+    EXPECT_GT(in, 1.0) << "the screw has turned and the inlet fed";
+  }
+  EXPECT_GT(rel[0] * rel[1], 0) << "the same sign at both steps: no cancellation";
+  EXPECT_LT(std::fabs(rel[1]), 0.6 * std::fabs(rel[0])) << "first-order convergence";
 }

@@ -383,3 +383,122 @@ TEST(MeshContact, PeriodicFloorSeamsNoDoubleContact) {
     EXPECT_EQ(s.report().wall_contacts, 1) << c.x << " " << c.y;
   }
 }
+
+namespace {
+
+// A half-cylinder trough about the x axis, radius rc, in n flat facets (each
+// crease bends by 180/n degrees), from x = -len/2 to len/2, normals towards the axis.
+std::shared_ptr<TriMesh> polygonal_trough(double rc, int n, double len) {
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  for (int q = 0; q <= n; ++q) {
+    const double a = std::numbers::pi * q / n;  // from +y round the bottom (-z) to -y
+    v.push_back({-len / 2, rc * std::cos(a), -rc * std::sin(a)});
+    v.push_back({len / 2, rc * std::cos(a), -rc * std::sin(a)});
+  }
+  for (int q = 0; q < n; ++q) {
+    const int a = 2 * q, b = a + 1, c = a + 3, d = a + 2;
+    t.push_back({a, b, c});
+    t.push_back({a, c, d});
+  }
+  auto m = std::make_shared<TriMesh>(std::move(v), std::move(t));
+  EXPECT_TRUE(m->issues().empty());
+  return m;
+}
+
+// A concave crease along the x axis: two strips rising at +/- half_bend from
+// the horizontal (the crease bends the surface by 2 half_bend), normals up into it.
+std::shared_ptr<TriMesh> crease(double half_bend) {
+  const double c = std::cos(half_bend), s = std::sin(half_bend), w = 0.05, L = 0.1;
+  std::vector<Vec3> v{{-L, 0, 0}, {L, 0, 0}, {-L, w * c, w * s}, {L, w * c, w * s}, {-L, -w * c, w * s}, {L, -w * c, w * s}};
+  std::vector<std::array<int, 3>> t{{0, 1, 3}, {0, 3, 2}, {0, 4, 5}, {0, 5, 1}};
+  auto m = std::make_shared<TriMesh>(std::move(v), std::move(t));
+  EXPECT_TRUE(m->issues().empty());
+  return m;
+}
+
+int contacts_near_crease(double half_bend, double smooth_deg, double y, double overlap_ratio) {
+  Model m = base_model(1e8, 0.5, 0.5, {0, 0, 0}, 1e-5);
+  Wall w = Wall::from_mesh("crease", crease(half_bend), 1);
+  w.smooth_angle_deg = smooth_deg;
+  m.walls.push_back(std::move(w));
+  Simulation s(m, 1);
+  // above the +y facet at depth overlap_ratio R, y along it from the crease
+  const double c = std::cos(half_bend), sn = std::sin(half_bend), d = (1 - overlap_ratio) * kR;
+  s.add_particle(0, kR, {0, y * c - d * sn, y * sn + d * c});
+  s.refresh_forces();
+  return static_cast<int>(s.report().wall_contacts);
+}
+
+}  // namespace
+
+// The smooth angle (dem/mesh_contact.hpp): near a concave crease of bend 10
+// degrees a sphere at 5 % overlap over one facet, close enough to the crease
+// that the other facet's closest point is inside its face, has one contact
+// (two with the smooth angle 0, the rule before); at a bend of 40 degrees, above
+// the 30-degree default, the second facet is a second contact wherever both touch.
+TEST(MeshContact, SmoothAngleMergesShallowCreasesOnly) {
+  const double shallow = 5 * std::numbers::pi / 180, sharp = 20 * std::numbers::pi / 180;
+  // the other facet's closest point is inside its face for y < d tan(bend) (0.17 R at 10 degrees, 0.8 R at 40)
+  EXPECT_EQ(contacts_near_crease(shallow, kDefaultSmoothAngleDeg, 0.05 * kR, 0.05), 1);
+  EXPECT_EQ(contacts_near_crease(shallow, 0, 0.05 * kR, 0.05), 2) << "the rule before: both facets";
+  EXPECT_EQ(contacts_near_crease(shallow, kDefaultSmoothAngleDeg, 0.5 * kR, 0.05), 1) << "one facet only";
+  EXPECT_EQ(contacts_near_crease(sharp, kDefaultSmoothAngleDeg, 0.05 * kR, 0.05), 2) << "a sharp crease: two faces";
+  EXPECT_EQ(contacts_near_crease(sharp, 50, 0.05 * kR, 0.05), 1) << "unless the smooth angle covers it";
+}
+
+// One contact per smooth patch, by its energy: an elastic (no dashpot),
+// frictionless sphere released inside a triangulated trough of shallow creases
+// (radius 10 R in 60 facets, a crease every 3 degrees, as a triangulated drum
+// or U-trough) slides to and fro across about 20 creases a pass for four
+// periods of its swing, from 31.5 degrees.  Hertz and gravity are
+// conservative: the total energy (kinetic + gravitational + elastic) changes
+// only by the integrator's error, which shrinks with the step.  With the
+// smooth angle (default) it stays below 1 % of the swing's energy m g h and
+// at half the step the largest excursion is at most 0.6 of the one at the
+// full step (the normal turns by 3 degrees where two facets are equidistant, a
+// kink of the potential: first order), with one contact throughout.  With the
+// smooth angle 0 (every face contact counts, the rule before) a second
+// contact appears and vanishes with a finite overlap at each crease: energy
+// is made at the crossings, at least 5 times more than with the rule.
+TEST(MeshContact, SmoothConcaveSurfaceConservesEnergy) {
+  const double rc = 10 * kR;
+  double worst[2][2] = {{0, 0}, {0, 0}};  // [smooth angle 0 / default][dt / dt/2]
+  int contacts[2] = {0, 0};
+  for (const int rule : {0, 1}) {
+    for (const int half : {0, 1}) {
+      const double dt = half ? 2e-5 : 4e-5;
+      Model m = base_model(1e8, 1.0, 0.0, {0, 0, -9.81}, dt);
+      m.contact.damping = "none";
+      m.contact.tangential = "none";
+      const double smooth_deg = rule ? kDefaultSmoothAngleDeg : 0.0;
+      Wall w = Wall::from_mesh("trough", polygonal_trough(rc, 60, 0.1), 1);
+      w.smooth_angle_deg = smooth_deg;
+      m.walls.push_back(std::move(w));
+      Simulation s(m, 1);
+      // 31.5 degrees up the side (the middle of a facet), touching it
+      const double th = 0.175 * std::numbers::pi, r0 = rc * std::cos(std::numbers::pi / 120) - kR;
+      s.add_particle(0, kR, {0, r0 * std::sin(th), -r0 * std::cos(th)});
+      s.refresh_forces();
+      const double mass = sphere_mass(2500, kR), mgh = mass * 9.81 * r0 * (1 - std::cos(th));
+      const double e0 = s.energies().total();
+      double ymin = 1;
+      const int steps = static_cast<int>(std::lround(2.56 / dt));  // about four periods (2 pi sqrt(r0 / g) = 0.60 s)
+      for (int k = 0; k < steps; ++k) {
+        s.step();
+        worst[rule][half] = std::max(worst[rule][half], std::fabs(s.energies().total() - e0) / mgh);
+        ymin = std::min(ymin, s.state().particles.x[0].y);
+        contacts[rule] = std::max(contacts[rule], static_cast<int>(s.report().wall_contacts));
+      }
+      std::printf("60-facet trough, smooth angle %g deg, dt %.0e s: max |dE| / m g h = %.3e, lowest y %.4f m\n",
+                  smooth_deg, dt, worst[rule][half], ymin);
+      ASSERT_EQ(s.state().particles.size(), 1u);
+      EXPECT_LT(ymin, -0.5 * r0 * std::sin(th)) << "it swung across the bottom to the other side";
+    }
+  }
+  EXPECT_EQ(contacts[1], 1) << "one smooth patch, one contact";
+  EXPECT_EQ(contacts[0], 2) << "the rule before counted both facets near a crease";
+  EXPECT_LT(worst[1][0], 0.01);
+  EXPECT_LT(worst[1][1], 0.6 * worst[1][0]) << "the energy error shrinks with the step";
+  EXPECT_GT(worst[0][0], 5 * worst[1][0]) << "the test sees the rule before";
+}
