@@ -46,6 +46,14 @@ struct WallBatch {
   double fx[kSize], fy[kSize], fz[kSize], tx[kSize], ty[kSize], tz[kSize];  // force on the particle, torque about its centre
   double rx[kSize], ry[kSize], rz[kSize];        // the part of that torque the wall feels back (with rolling resistance only)
   double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
+  // kTally only: the dissipative forces on the particle (normal dashpot, tangential) and the
+  // tangential one's torque, summed per particle into Workspace::Tally (wall_n, wall_t, wall_tq)
+  double dnx[kSize], dny[kSize], dnz[kSize], dtx[kSize], dty[kSize], dtz[kSize], dqx[kSize], dqy[kSize], dqz[kSize];
+  double drx[kSize], dry[kSize], drz[kSize];     // and the rolling moment's
+  Vec3* tally_n = nullptr;
+  Vec3* tally_t = nullptr;
+  Vec3* tally_tq = nullptr;
+  Vec3* tally_r = nullptr;
   bool rolling_on_wall = true;  // the wall feels the rolling moment's reaction (ContactModelSpec::rolling_torque_on_walls)
   // the row whose sums are open across flushes
   std::int64_t row = -1;
@@ -85,7 +93,14 @@ void evaluate_walls(WallBatch& __restrict bt, double dt) {
     const Vec3 tc = tf + cf.m_roll;
     bt.fx[c] = cf.force.x, bt.fy[c] = cf.force.y, bt.fz[c] = cf.force.z;
     bt.tx[c] = tc.x, bt.ty[c] = tc.y, bt.tz[c] = tc.z;
-    if constexpr (kTally) bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
+    if constexpr (kTally) {
+      bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
+      const Vec3 dn = cf.f_dn * k.n, dq = bt.arm[c] * cross(cf.f_dt, k.n);
+      bt.dnx[c] = dn.x, bt.dny[c] = dn.y, bt.dnz[c] = dn.z;
+      bt.dtx[c] = cf.f_dt.x, bt.dty[c] = cf.f_dt.y, bt.dtz[c] = cf.f_dt.z;
+      bt.dqx[c] = dq.x, bt.dqy[c] = dq.y, bt.dqz[c] = dq.z;
+      bt.drx[c] = cf.m_d.x, bt.dry[c] = cf.m_d.y, bt.drz[c] = cf.m_d.z;
+    }
     if constexpr (Law::kHasRolling) {
       // the wall feels friction's reaction and the rolling moment's (m_roll_j), unless the choice is
       // EDEM's (rolling_torque_on_walls false): then the moment's work against the wall's rotation is
@@ -131,6 +146,11 @@ void flush_walls(WallBatch& bt, double dt, State& st, const Workspace& ws, Works
       th.dissipated_J[3] += bt.d_n[c];
       th.dissipated_J[4] += bt.d_t[c];
       th.dissipated_J[5] += bt.d_r[c];
+      const std::uint32_t i = bt.i[c];
+      bt.tally_n[i] += Vec3{bt.dnx[c], bt.dny[c], bt.dnz[c]};
+      bt.tally_t[i] += Vec3{bt.dtx[c], bt.dty[c], bt.dtz[c]};
+      bt.tally_tq[i] += Vec3{bt.dqx[c], bt.dqy[c], bt.dqz[c]};
+      bt.tally_r[i] += Vec3{bt.drx[c], bt.dry[c], bt.drz[c]};
     }
     ++th.wall_contacts;
     th.max_overlap_ratio = std::max(th.max_overlap_ratio, bt.delta[c] / bt.r[c]);
@@ -334,6 +354,11 @@ struct PairBatch {
   double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
   double ratio[kSize];
   double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
+  // kTally only: the dissipative forces on i (normal dashpot, tangential) and the tangential one's
+  // torques on i and j (Workspace::Tally)
+  double dnx[kSize], dny[kSize], dnz[kSize], dtx[kSize], dty[kSize], dtz[kSize];
+  double dqix[kSize], dqiy[kSize], dqiz[kSize], dqjx[kSize], dqjy[kSize], dqjz[kSize];
+  double drix[kSize], driy[kSize], driz[kSize], drjx[kSize], drjy[kSize], drjz[kSize];  // rolling (dissipative part)
   std::int64_t apart[kSize];                     // list slots of candidates found apart (history cleared)
 };
 
@@ -387,7 +412,16 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     bt.tjx[c] = tj.x, bt.tjy[c] = tj.y, bt.tjz[c] = tj.z;
     bt.ratio[c] = kin.delta / std::min(ri, rj);
     // (without the tally its terms are never read, and the compiler drops them)
-    if constexpr (kTally) bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
+    if constexpr (kTally) {
+      bt.d_n[c] = cf.d_n, bt.d_t[c] = cf.d_t, bt.d_r[c] = cf.d_r;
+      const Vec3 dn = cf.f_dn * kin.n, dxn = cross(cf.f_dt, kin.n), dqi = ai * dxn, dqj = aj * dxn;
+      bt.dnx[c] = dn.x, bt.dny[c] = dn.y, bt.dnz[c] = dn.z;
+      bt.dtx[c] = cf.f_dt.x, bt.dty[c] = cf.f_dt.y, bt.dtz[c] = cf.f_dt.z;
+      bt.dqix[c] = dqi.x, bt.dqiy[c] = dqi.y, bt.dqiz[c] = dqi.z;
+      bt.dqjx[c] = dqj.x, bt.dqjy[c] = dqj.y, bt.dqjz[c] = dqj.z;
+      bt.drix[c] = cf.m_d.x, bt.driy[c] = cf.m_d.y, bt.driz[c] = cf.m_d.z;
+      bt.drjx[c] = cf.m_d_j.x, bt.drjy[c] = cf.m_d_j.y, bt.drjz[c] = cf.m_d_j.z;
+    }
   }
 }
 
@@ -410,6 +444,12 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   }
   std::fill(th.f.begin(), th.f.end(), Vec3{});
   std::fill(th.t.begin(), th.t.end(), Vec3{});
+  [[maybe_unused]] Workspace::Tally& T = ws.tally;
+  if constexpr (kTally) {
+    for (std::int64_t i = a; i < b; ++i)
+      T.pair_n[i] = T.pair_t[i] = T.pair_tq[i] = T.pair_r[i] = T.wall_n[i] = T.wall_t[i] = T.wall_tq[i] = T.wall_r[i] = Vec3{};
+    for (auto* v : {&th.tally_f_n, &th.tally_f_t, &th.tally_t_t, &th.tally_t_r}) std::fill(v->begin(), v->end(), Vec3{});
+  }
   for (auto& wl : th.wall_loads) wl = {};
   th.pair_contacts = th.wall_contacts = 0;
   th.max_overlap_ratio = 0;
@@ -441,6 +481,8 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   PairBatch batch;
   WallBatch walls;
   walls.rolling_on_wall = model.contact.rolling_torque_on_walls;
+  if constexpr (kTally)
+    walls.tally_n = T.wall_n.data(), walls.tally_t = T.wall_t.data(), walls.tally_tq = T.wall_tq.data(), walls.tally_r = T.wall_r.data();
   int nb = 0;  // touching pairs in the batch (a local: the stores into the batch cannot alias it)
   int na = 0;  // apart candidates in batch.apart
   // the batch's contacts: gathered, evaluated, then added to both particles, history stored back
@@ -481,6 +523,25 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
       } else {
         side_f[j - side_lo] -= fc;
         side_t[j - side_lo] += tj;
+      }
+      if constexpr (kTally) {
+        const Vec3 dn{batch.dnx[c], batch.dny[c], batch.dnz[c]}, dtf{batch.dtx[c], batch.dty[c], batch.dtz[c]};
+        T.pair_n[i] += dn;
+        T.pair_t[i] += dtf;
+        T.pair_tq[i] += Vec3{batch.dqix[c], batch.dqiy[c], batch.dqiz[c]};
+        T.pair_r[i] += Vec3{batch.drix[c], batch.driy[c], batch.driz[c]};
+        const Vec3 dqj{batch.dqjx[c], batch.dqjy[c], batch.dqjz[c]}, drj{batch.drjx[c], batch.drjy[c], batch.drjz[c]};
+        if (static_cast<std::int64_t>(j) < b) {
+          T.pair_n[j] -= dn;
+          T.pair_t[j] -= dtf;
+          T.pair_tq[j] += dqj;
+          T.pair_r[j] += drj;
+        } else {
+          th.tally_f_n[j - side_lo] -= dn;
+          th.tally_f_t[j - side_lo] -= dtf;
+          th.tally_t_t[j - side_lo] += dqj;
+          th.tally_t_r[j - side_lo] += drj;
+        }
       }
       if constexpr (Law::kTangentialHistory) hist_xi[batch.k[c]] = batch.xi[c];
       if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
@@ -557,8 +618,21 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
 }
 
 // One chunk after every chunk's contacts: the other chunks' side buffers added
-// to its particles, in chunk order, then the closing half kick.
-inline void chunk_finish(const Model& model, State& st, Workspace& ws, int chunk, int /*member*/) {
+// to its particles, in chunk order; with the tally, the second half of the
+// dissipative forces' work; then the closing half kick.
+//
+// Velocity Verlet does the work of the force F evaluated at a step at the mean
+// of the drift velocities before and after it, u and u + du, where du is the
+// contact point's velocity change from the net force over the step (the
+// closing half kick and the next opening one): dv = dt (F_i/m + g), dw = dt T_i/I.
+// The contact laws count their dissipation at u (ContactForce::d_n, d_t); the
+// rest is -1/2 dt F_d.du summed over contacts, per particle
+// -1/2 dt (F_d,i.dv_i + T_d,i.dw_i) with F_d,i, T_d,i the dissipative forces on i
+// and their torque, and -1/2 dt M_d,i.dw_i for the rolling moments
+// (Workspace::Tally).  Not included: a moving wall's own velocity change at the
+// contact point (|w_wall| |v| dt, small against du).
+template <bool kTally>
+void chunk_finish(const Model& model, State& st, Workspace& ws, int chunk, int /*member*/) {
   Particles& P = st.particles;
   const std::size_t nchunks = ws.chunks.size();
   const std::int64_t a = ws.row_begin[static_cast<std::size_t>(chunk)], b = ws.row_begin[static_cast<std::size_t>(chunk) + 1];
@@ -572,7 +646,38 @@ inline void chunk_finish(const Model& model, State& st, Workspace& ws, int chunk
         f[i] += tu.f[static_cast<std::size_t>(i - tu.lo)];
         tq[i] += tu.t[static_cast<std::size_t>(i - tu.lo)];
       }
+      if constexpr (kTally) {
+        Workspace::Tally& T = ws.tally;
+        for (std::int64_t i = lo; i < hi; ++i) {
+          T.pair_n[i] += tu.tally_f_n[static_cast<std::size_t>(i - tu.lo)];
+          T.pair_t[i] += tu.tally_f_t[static_cast<std::size_t>(i - tu.lo)];
+          T.pair_tq[i] += tu.tally_t_t[static_cast<std::size_t>(i - tu.lo)];
+          T.pair_r[i] += tu.tally_t_r[static_cast<std::size_t>(i - tu.lo)];
+        }
+      }
     }
+  }
+  if constexpr (kTally) {
+    const double dt = model.dt_s;
+    const Vec3 g = model.gravity_m_s2;
+    const Workspace::Tally& T = ws.tally;
+    double pn = 0, pt = 0, pr = 0, wn = 0, wt = 0, wr = 0;
+    for (std::int64_t i = a; i < b; ++i) {
+      const Vec3 dv = dt * (P.inv_mass[i] * f[i] + g), dw = (dt * P.inv_inertia[i]) * tq[i];
+      pn += dot(T.pair_n[i], dv);
+      pt += dot(T.pair_t[i], dv) + dot(T.pair_tq[i], dw);
+      pr += dot(T.pair_r[i], dw);
+      wn += dot(T.wall_n[i], dv);
+      wt += dot(T.wall_t[i], dv) + dot(T.wall_tq[i], dw);
+      wr += dot(T.wall_r[i], dw);
+    }
+    Workspace::Chunk& th = ws.chunks[static_cast<std::size_t>(chunk)];
+    th.dissipated_J[0] -= 0.5 * dt * pn;
+    th.dissipated_J[1] -= 0.5 * dt * pt;
+    th.dissipated_J[2] -= 0.5 * dt * pr;
+    th.dissipated_J[3] -= 0.5 * dt * wn;
+    th.dissipated_J[4] -= 0.5 * dt * wt;
+    th.dissipated_J[5] -= 0.5 * dt * wr;
   }
   // the closing half kick of the step, fused: v += h (F/m + g), w += h T/I
   if (ws.kick_half_dt > 0) {
@@ -599,7 +704,7 @@ void compute_forces(const Model& model, State& st, Workspace& ws, StepReport& re
   prepare_walls(model, st, ws);
   auto job = [&](int phase, int chunk, int member) {
     if (phase == 0) isa::Clones<&chunk_contacts<Law, kTally>>::template run<P>(model, st, ws, chunk, member);
-    else isa::Clones<&chunk_finish>::template run<P>(model, st, ws, chunk, member);
+    else isa::Clones<&chunk_finish<kTally>>::template run<P>(model, st, ws, chunk, member);
   };
   ws.team->run(job, {nchunks, nchunks});
 

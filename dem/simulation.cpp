@@ -93,8 +93,11 @@ void Simulation::partition_threads() {
     th.hi = hi;
     th.f.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
     th.t.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
+    const std::size_t side = model_.energy_tally ? static_cast<std::size_t>(th.hi - th.lo) : 0;
+    for (auto* v : {&th.tally_f_n, &th.tally_f_t, &th.tally_t_t, &th.tally_t_r}) v->assign(side, Vec3{});
     th.wall_loads.assign(model_.walls.size(), WallLoad{});
   }
+  if (model_.energy_tally) ws_.tally.resize(n);
   const Vec3 len = model_.domain.length();
   for (std::uint32_t code = 0; code < 27; ++code)
     ws_.image_shift[code] = {(static_cast<int>(code % 3) - 1) * len.x, (static_cast<int>(code / 3 % 3) - 1) * len.y,

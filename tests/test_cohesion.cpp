@@ -497,12 +497,20 @@ TEST(CohesionCheckpoint, ResumedJkrBedEqualsTheUninterruptedRun) {
 // number, saying so.
 namespace {
 // the state hash's bytes (dem/state_visit.hpp) without the cohesion history's two vectors
+// and without the contact tally's six
+// dissipation terms, whose definition changed after the constant below was measured
+// (the second half of the step's work from the net kick, dem/forces.hpp chunk_finish):
+// every other field, the trajectory included, is as main 85bbb87 had it
 struct WithoutCohesion {
   Fnv1a h;
   ByteWriter<Fnv1a> w{h};
   template <class T>
   void operator()(const char* group, const char* name, const T& x) {
-    if (std::string_view(name) != "cohesion") w(group, name, x);
+    const std::string_view n(name);
+    const bool redefined = std::string_view(group) == "energy" &&
+                           (n == "pair_normal_J" || n == "pair_tangential_J" || n == "pair_rolling_J" ||
+                            n == "wall_normal_J" || n == "wall_tangential_J" || n == "wall_rolling_J");
+    if (n != "cohesion" && !redefined) w(group, name, x);
   }
 };
 
@@ -568,7 +576,9 @@ inline std::uint64_t legacy_case_hash(const char* cohesion) {
 }  // namespace
 
 TEST(CohesionNone, LeavesTheStateHashAsItWas) {
-  constexpr std::uint64_t kBefore = 0x259d9aec6a742ee8ULL;
+  // main 85bbb87 hashed this case, the six tally terms included, to 0x259d9aec6a742ee8;
+  // without them the build of main before the tally's net-kick half (e6f3bd6) and this code both give:
+  constexpr std::uint64_t kBefore = 0x7acd35823a3ef46fULL;
   EXPECT_EQ(legacy_case_hash(nullptr), kBefore);
   EXPECT_EQ(legacy_case_hash("none"), kBefore);
 }

@@ -3,6 +3,7 @@
 // full balance of a motor-driven run (electrical energy in = every sink).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -46,12 +47,13 @@ Simulation sphere_on_plane(const Interaction& in, const std::string& rolling, do
 
 // Head-on impact (Hertz and Hooke), e = 0.5, gravity off: the tally equals the
 // kinetic energy lost, 1/2 m (v0^2 - v1^2) summed over both spheres, within
-// 1e-3.  With the dashpot power taken at the end of the step (the contact's
-// own half kick) the tally is the velocity-Verlet step's own dissipation;
-// what is left is the integration error of the elastic force over a damped
-// contact, first order in dt (without the half-kick correction the tally
-// would be off by ~1/steps per contact).  50 steps per contact, a coarse DEM
-// step, to show the bound holds there.
+// 1e-3.  With the dashpot's work done at the mean of the drift velocities
+// before and after the force (the second half from the net kick,
+// dem/forces.hpp chunk_finish) the tally is the velocity-Verlet step's own
+// dissipation; what is left is the integration error of the elastic force over
+// a damped contact (without the second half the tally would be off by
+// ~1/steps per contact).  50 steps per contact, a coarse DEM step, to show the
+// bound holds there.
 TEST(Dissipation, HeadOnImpactEqualsKineticEnergyLost) {
   for (const char* normal : {"hertz", "hooke"}) {
     PairSetup p;
@@ -149,10 +151,10 @@ TEST(Dissipation, RollingResistanceStopsARollingSphere) {
 
 // A bed poured into a closed box settles: the particles' mechanical energy
 // (kinetic, gravitational, elastic) lost equals the tally.  The residual is the
-// integrator's own energy error, first order in dt for damped contacts (see
-// the impact test) and the tangential springs' stiffness change with the
-// overlap (S_t ~ sqrt(delta) at fixed xi, not work of any force); both are
-// measured here at ~1e-3 of the dissipated energy: bound 1 %.
+// integrator's own energy error over damped contacts (see the impact test) and
+// the tangential springs' stiffness change with the overlap (S_t ~ sqrt(delta)
+// at fixed xi, not work of any force); measured here at 6.7e-4 to 8.0e-4 of the
+// dissipated energy (EPSD -3.9e-3, its spring's known term, below): bound 1 %.
 TEST(Dissipation, SettlingBedBalances) {
   for (const char* rolling : {"none", "epsd", "cdt", "edem_standard", "edem_rvd"}) {
     Model m;
@@ -205,9 +207,14 @@ TEST(Dissipation, SettlingBedBalances) {
 // residual work - (mechanical energy gained + tally) must be the same number
 // both ways (a tally that kept the wall's term would move it by the whole
 // change of the work, checked to be > 1 % of the work).  The residual itself
-// is the integrator's first-order error (issue 10 measured drum.yaml at 3.6 %
-// of its input at the default step): it must shrink with the step, to below
-// 0.6 of itself at half the step.
+// is the integrator's error.  It was first order (issue 10 measured drum.yaml
+// at 3.6 % of its input at the default step; here +1.0 % to +2.4 % of the work,
+// falling to below 0.6 of itself at half the step) while the tally did each
+// force's work at the contact's own half kick; with the second half from the
+// net kick (dem/forces.hpp chunk_finish) the first-order part is gone: the
+// residual must be below 0.2 % of the work at 1e-5 s (measured 0.03-0.13 %),
+// and at half the step below 0.6 of that or, where only the second-order rest
+// of either sign is left, 0.05 % of the work (measured 0.006-0.03 %).
 TEST(Dissipation, TurningDrumBalancesWithTheRollingReactionOnOrOff) {
   struct Run {
     double work, residual;
@@ -254,8 +261,9 @@ TEST(Dissipation, TurningDrumBalancesWithTheRollingReactionOnOrOff) {
                 a.work, b.work, a.residual / a.work, b.residual / b.work, half.residual / half.work);
     EXPECT_GT(std::fabs(b.work - a.work), 0.01 * a.work) << rolling << ": the choice changes the drum's work";
     EXPECT_NEAR(b.residual, a.residual, 1e-3 * std::fabs(b.work - a.work)) << rolling;
-    // Known failure, recorded (issue 10 item 2): EPSD's residual grows as the step shrinks,
-    // -1.03 % of the work at 1e-5 s, -1.90 % at 5e-6 s.  Its spring's energy M^2 / (2 k_r)
+    // Known failure, recorded (issue 10 item 2): EPSD's residual does not shrink with the
+    // step, -2.58 % of the work at 1e-5 s, -2.69 % at 5e-6 s (with the own-kick tally before:
+    // -1.03 % and -1.90 %, the first-order error on top).  Its spring's energy M^2 / (2 k_r)
     // changes with k_r ~ S_n at a fixed moment without any work, which the tally does not
     // count; counting it as the tangential spring's is (the rate dS/d delta times the step)
     // made this drum converge (+2.42 % -> +1.01 %) but the settling bed's balance 6.6 times
@@ -263,7 +271,9 @@ TEST(Dissipation, TurningDrumBalancesWithTheRollingReactionOnOrOff) {
     // step, where the rate is no measure of the change.  The exact change needs the
     // stiffness of the step before (per-contact history).
     if (std::string(rolling) == "epsd") continue;
-    EXPECT_LT(std::fabs(half.residual), 0.6 * std::fabs(a.residual)) << rolling << ": first order in the step";
+    EXPECT_LT(std::fabs(a.residual), 2e-3 * a.work) << rolling;
+    EXPECT_LT(std::fabs(half.residual), std::max(0.6 * std::fabs(a.residual), 5e-4 * half.work))
+        << rolling << ": it shrinks with the step, to the second-order rest";
   }
 }
 
@@ -276,11 +286,11 @@ TEST(Dissipation, TurningDrumBalancesWithTheRollingReactionOnOrOff) {
 // energy_balance: electrical energy in = motor losses + gear + bearing +
 // coupling + coupling lag + drive-train kinetic energy + coupling spring +
 // contact dissipation + the particles' kinetic, potential and elastic change,
-// within 1 % (measured 1e-5: the motor's losses and the train's integrals
-// share their steps; the DEM terms, ~5 % of the input, carry the DEM
-// integrator's O(dt) error below).  The DEM side alone, work of the drum on
-// the particles = their energy change + dissipation, within 4 % of the
-// dissipation: first order in dt (measured 2.2 % at this step, 1.0 % at half).
+// within 1 % (measured -4.7e-4: the motor's electrical energy, a left-point sum
+// over the sub-steps against the train's mid-step powers, is first order).  The
+// DEM side alone, work of the drum on the particles = their energy change +
+// dissipation, within 4 % of the dissipation (measured 0.36 %; 2.3 % with the
+// tally's own-kick estimate before).
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -347,11 +357,11 @@ TEST(EnergyBalance, InductionMotorDrivenDrumClosesWithinOnePercent) {
 // exchange, linear + quadratic drag on both shafts, and a gear backlash in the torsional
 // coupling; then the backlash in a rigid coupling (its plastic impacts take energy).  Each
 // part's loss is a term of summary.json's energy_balance (out_J: NAME.loss_J), and the balance
-// closes within 1 % (measured 4.9e-4 of the input; the drive train alone closes to 1e-7 of
-// it).  The residual is the sum of two first-order errors each ~5e-4 of the input: the DEM
-// side's (above) and the motor's, whose electrical energy is a left-point sum over the
-// sub-steps against the train's mid-step powers; in the test above they happen to cancel
-// to 7e-6, with the parts' different start-up they do not.
+// closes within 1 % (measured 1.3e-5 of the input; the drive train alone closes to 1e-7 of
+// it).  Before the tally's net-kick half it was 4.7e-4: two first-order errors, each ~5e-4
+// of the input, the DEM side's and the motor's (its electrical energy is a left-point sum
+// over the sub-steps against the train's mid-step powers), which cancelled in the test
+// above and not here.
 TEST(EnergyBalance, EveryDriveTrainPartOnClosesWithinOnePercent) {
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/drum.yaml";
   const std::vector<std::string> base = {
@@ -407,17 +417,17 @@ TEST(EnergyBalance, EveryDriveTrainPartOnClosesWithinOnePercent) {
 // screw_startup_dol (coupled drive, rolling cdt, inlet and outlet) to 0.6 s: the
 // fill settles, the motor starts at 0.15 s.  The DEM side's residual (the shaft's
 // work and the inserted particles' energy against the contact dissipation, the
-// particles' energy change and what the outlet took, from the series) must keep
-// its sign and fall to at most 0.6 of itself when the step halves (first order).
-// Before the smooth-angle rule (dem/mesh_contact.hpp) it did not: a second
-// contact appearing with a finite overlap at each shallow crease of the
-// triangulated trough made energy, a constant that summed with the first-order
-// error to -0.43 % / -0.9 % / -1.45 % of the input at Rayleigh fractions
-// 0.2 / 0.1 / 0.05 (2.5 s).  Measured now (2.5 s): +9.5 % and +4.4 % of the DEM's
-// input at 0.2 and 0.1.  The issue's goal, below 0.5 % at the default step, is
-// not met: the remaining first-order error is the contact tally's estimate of the
-// step's mean sliding velocity from the contact's own half kick
-// (docs/validation/energy_balance.md).
+// particles' energy change and what the outlet took, from the series) must be
+// below 0.5 % of the DEM's input at the default step (the issue's goal) and
+// shrink when the step halves: to 0.6 of itself, or, once the first-order part
+// is gone, below 0.05 %.  Two causes were found and mended
+// (docs/validation/energy_balance.md): a second contact that appeared with a
+// finite overlap at each shallow crease of the triangulated trough made energy,
+// a constant that hid the first-order error (2.5 s: -0.43 % / -0.9 % / -1.45 % of
+// the input at Rayleigh fractions 0.2 / 0.1 / 0.05); with the smooth-angle rule
+// the residual was +9.5 % / +4.4 %, the contact tally's error: it did each
+// dissipative force's work at the contact's own half kick instead of the
+// particle's net one.  Now (2.5 s): +0.19 % / +0.034 % / +0.005 %.
 TEST(EnergyBalance, ScrewResidualConvergesWithTheStep) {
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_startup_dol.yaml";
   double rel[2] = {0, 0};
@@ -441,6 +451,6 @@ TEST(EnergyBalance, ScrewResidualConvergesWithTheStep) {
                 half ? 0.1 : 0.2, in, 100 * rel[half]);
     EXPECT_GT(in, 1.0) << "the screw has turned and the inlet fed";
   }
-  EXPECT_GT(rel[0] * rel[1], 0) << "the same sign at both steps: no cancellation";
-  EXPECT_LT(std::fabs(rel[1]), 0.6 * std::fabs(rel[0])) << "first-order convergence";
+  EXPECT_LT(std::fabs(rel[0]), 0.005) << "below 0.5 % of the DEM's input at the default step";
+  EXPECT_LT(std::fabs(rel[1]), std::max(0.6 * std::fabs(rel[0]), 5e-4)) << "it shrinks with the step";
 }

@@ -40,8 +40,13 @@ struct ContactForce {
   Vec3 m_roll;   // rolling-resistance moment on i (N m)
   Vec3 m_roll_j; // ... on the other body (N m): -m_roll but for edem_standard between particles
   double f_n = 0;  // normal force magnitude, >= 0 or negative in tension (N)
-  // energy dissipated over the step (J): normal dashpot, tangential, rolling (dem/model.hpp EnergyLedger)
+  // energy dissipated over the step (J): normal dashpot, tangential, rolling (dem/model.hpp EnergyLedger),
+  // d_n and d_t at the drift's velocity; the tally kernels add the step's velocity change
+  // through the dissipative forces below, once every particle's forces are summed (dem/forces.hpp)
   double d_n = 0, d_t = 0, d_r = 0;
+  double f_dn = 0;  // the normal dashpot's force on i, along n (N)
+  Vec3 f_dt;        // the tangential force's dissipative part on i: all of it sliding, the dashpot sticking (N)
+  Vec3 m_d, m_d_j;  // the rolling moments' dissipative parts on i and on the other body (N m; RollingOut)
 };
 
 // Rotates a history vector into the tangent plane of n, keeping its magnitude

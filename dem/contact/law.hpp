@@ -47,14 +47,13 @@ struct ContactLaw {
     const double f_n = no.f_el - c_n * v_n;
     // tangential: spring-dashpot with Coulomb limit
     const Vec3 v_t = k.v_rel - v_n * k.n;
-    Vec3 f_t;
+    Vec3 f_t, f_dt;
     double d_t = 0;
     if constexpr (kTangentialHistory) {
       // every registered dashpot has c ~ sqrt(S m*), so c_t = c_n sqrt(S_t/S_n), a constant of the pair
       const double c_t = c_n * Normal::tangential_damping_ratio(c);
-      const double kick = (1.75 * dt) * k.inv_m_eff;  // solid spheres: contact-point mobility 1/m + R^2/I = 3.5/m
       const double xi2 = norm2(*h.xi);  // the rotation into the tangent plane keeps |xi|
-      f_t = Tangential::force(c, no.s_t, c_t, cn.f_load, k.n, v_t, dt, kick, *h.xi, d_t);  // Coulomb limit on the normal load
+      f_t = Tangential::force(c, no.s_t, c_t, cn.f_load, k.n, v_t, dt, *h.xi, d_t, f_dt);  // Coulomb limit on the normal load
       // the spring's energy 1/2 S_t xi^2 also changes with S_t(delta) at fixed xi, without any
       // force's work (Mindlin with an overlap-dependent S_t): counted against the dissipation
       d_t += Cohesion::template spring_drop<Normal>(0.5 * xi2, cn, k, v_n, dt);
@@ -63,10 +62,10 @@ struct ContactLaw {
     // elastic normal force, or the cohesion piece's, cohesion.hpp)
     RollingOut ro;
     if constexpr (kHasRolling) ro = Rolling::moment(c, k, f_t, cn.f_load, no.s_n, dt, h.m_roll);
-    // dashpot power c_n v_n^2, v_n advanced to the end of the step by this contact's half kick
-    double d_n = c_n * v_n * (v_n + (0.5 * dt) * k.inv_m_eff * f_n) * dt;
+    // dashpot power c_n v_n^2 at the drift's v_n (the kernels add the step's other half, as for friction)
+    double d_n = c_n * v_n * v_n * dt;
     if constexpr (kTension) d_n += cn.d_jump;  // the jump of the force at formation (cohesion.hpp)
-    return {f_n * k.n + f_t, f_t, ro.m_i, ro.m_j, f_n, d_n, d_t, ro.d};
+    return {f_n * k.n + f_t, f_t, ro.m_i, ro.m_j, f_n, d_n, d_t, ro.d, -c_n * v_n, f_dt, ro.md_i, ro.md_j};
   }
 
   // A contact in tension that broke this step: no force; the energy its springs

@@ -27,7 +27,8 @@ namespace augur::dem {
 
 struct RollingOut {
   Vec3 m_i, m_j;  // moments on i and on the other body (N m)
-  double d = 0;   // dissipated over the step (J)
+  double d = 0;   // dissipated over the step (J), at the drift's rotation (the kernels add the rest, forces.hpp)
+  Vec3 md_i, md_j;  // their dissipative parts: all of them, but EPSD's spring while it holds
 };
 
 struct NoRolling {
@@ -57,19 +58,15 @@ inline Vec3 tangential_part(const Vec3& w, const Vec3& n) { return w - dot(w, n)
 // A sphere on an incline below the critical slope then holds still (w decays
 // to 0, the torque balancing its friction's exactly), where plain model A
 // chatters about rest and creeps at O(dt).
-// w_end = w + dt/2 mob T: the rotation at the end of the step through the
-// torque's own half kick (the velocity its work is done at, as for friction).
 inline constexpr double kStaticGain = 0.125;
-inline Vec3 limited_torque(const Vec3& w, const Vec3& wdot_f, double mob, double M, double dt, Vec3& w_end) {
+inline Vec3 limited_torque(const Vec3& w, const Vec3& wdot_f, double mob, double M, double dt) {
   const double inv_mob = mob > 0.0 ? 1.0 / mob : 0.0;
   const Vec3 held = -inv_mob * (wdot_f + (dt > 0.0 ? kStaticGain / (dt > 0.0 ? dt : 1.0) : 0.0) * w);  // dt = 0: forces without a step
   const double h2 = norm2(held), w2 = norm2(w);
   const Vec3 dir = w2 > 0.0 ? (-1.0 / std::sqrt(w2 > 0.0 ? w2 : 1.0)) * w : (1.0 / std::sqrt(h2 > 0.0 ? h2 : 1.0)) * held;
   const bool stuck = h2 <= M * M;
   const Vec3 dyn = M * dir;
-  const Vec3 t{stuck ? held.x : dyn.x, stuck ? held.y : dyn.y, stuck ? held.z : dyn.z};
-  w_end = w + (0.5 * dt * mob) * t;
-  return t;
+  return {stuck ? held.x : dyn.x, stuck ? held.y : dyn.y, stuck ? held.z : dyn.z};
 }
 
 // the relative form (cdt, edem_rvd): T on i, -T on the other body, against the
@@ -81,9 +78,8 @@ inline RollingOut relative(double mu_r, const ContactKinematics& k, const Vec3& 
   const Vec3 wdot_f = (k.arm_i * k.inv_inertia_i - k.arm_j * k.inv_inertia_j) * fxn;
   const double mob = k.inv_inertia_i + k.inv_inertia_j;
   const double M = mu_r * k.r_eff * (f_load > 0.0 ? f_load : 0.0);
-  Vec3 w_end;
-  const Vec3 t = limited_torque(w, wdot_f, mob, M, dt, w_end);
-  return {t, -1.0 * t, -dot(t, w_end) * dt};
+  const Vec3 t = limited_torque(w, wdot_f, mob, M, dt);
+  return {t, -1.0 * t, -dot(t, w) * dt, t, -1.0 * t};
 }
 
 }  // namespace rolling_detail
@@ -93,7 +89,7 @@ inline RollingOut relative(double mu_r, const ContactKinematics& k, const Vec3& 
 // with the static branch of rolling_detail::limited_torque.  A sphere rolling
 // on a flat wall decelerates at (5/7) mu_r g; on an incline it holds for
 // tan(theta) < mu_r and rolls at (5/7) g (sin(theta) - mu_r cos(theta)) above.
-// Dissipated over the step: -M_r.omega_r' dt (omega_r' at the end of the step).
+// Dissipated over the step: -M_r.omega_r dt at the drift's omega_r (with the kernels' second half).
 struct CdtRolling {
   static constexpr const char* kName = "cdt";
   static constexpr bool kHasHistory = false;
@@ -136,7 +132,7 @@ struct EdemRvdRolling {
 // as in EDEM).  Against a wall, the wall's reaction is -tau_i.  Twice the cdt
 // torque for equal spheres rolling on each other (R_i = 2 R*), and a torque on
 // two spheres turning together, where the relative laws give none.  Static
-// branch per particle as cdt.  Dissipated: -(tau_i.omega_i' + tau_j.omega_j') dt.
+// branch per particle as cdt.  Dissipated: -(tau_i.omega_i + tau_j.omega_j) dt (drift's; kernels add the rest).
 struct EdemStandardRolling {
   static constexpr const char* kName = "edem_standard";
   static constexpr bool kHasHistory = false;
@@ -146,13 +142,11 @@ struct EdemStandardRolling {
     using rolling_detail::limited_torque;
     const double load = c.mu_roll * (f_load > 0.0 ? f_load : 0.0);
     const Vec3 fxn = cross(f_t, k.n);
-    Vec3 wi_end, wj_end;
-    const Vec3 ti = limited_torque(k.w_i, (k.arm_i * k.inv_inertia_i) * fxn, k.inv_inertia_i, load * k.arm_i, dt, wi_end);
-    const Vec3 tj_own = limited_torque(k.w_j, (k.arm_j * k.inv_inertia_j) * fxn, k.inv_inertia_j, load * k.arm_j, dt, wj_end);
+    const Vec3 ti = limited_torque(k.w_i, (k.arm_i * k.inv_inertia_i) * fxn, k.inv_inertia_i, load * k.arm_i, dt);
+    const Vec3 tj_own = limited_torque(k.w_j, (k.arm_j * k.inv_inertia_j) * fxn, k.inv_inertia_j, load * k.arm_j, dt);
     const bool wall = k.arm_j == 0.0;
     const Vec3 tj{wall ? -ti.x : tj_own.x, wall ? -ti.y : tj_own.y, wall ? -ti.z : tj_own.z};
-    const Vec3 wj{wall ? k.w_j.x : wj_end.x, wall ? k.w_j.y : wj_end.y, wall ? k.w_j.z : wj_end.z};
-    return {ti, tj, -(dot(ti, wi_end) + dot(tj, wj)) * dt};
+    return {ti, tj, -(dot(ti, k.w_i) + dot(tj, k.w_j)) * dt, ti, tj};
   }
   static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
 };
@@ -184,11 +178,12 @@ struct EpsdRolling {
     if (mk2 >= m_max * m_max) {  // fully mobilised: plastic, no dashpot
       if (mk2 > 0.0) mk *= m_max / std::sqrt(mk2);
       const double d = -dot(mk, w) * dt - (kr > 0.0 ? 0.5 * (norm2(mk) - mk2_old) / kr : 0.0);
-      return {mk, -1.0 * mk, d};
+      return {mk, -1.0 * mk, d, mk, -1.0 * mk};
     }
     const double cr = c.rolling_damping * 2.0 * std::sqrt(k.i_eff * kr);
     const Vec3 m = mk - cr * w;
-    return {m, -1.0 * m, cr * norm2(w) * dt};
+    const Vec3 md = -cr * w;
+    return {m, -1.0 * m, cr * norm2(w) * dt, md, -1.0 * md};
   }
   static double energy(const PairCoeffs& c, double s_n, double r_eff, const Vec3* m_k) {
     const double kr = 2.25 * s_n * c.mu_roll * c.mu_roll * r_eff * r_eff;

@@ -24,19 +24,21 @@ namespace augur::dem {
 // the dashpot alone exceeds the limit (first touch), which then pushes the
 // contact along its slip direction as S_t grows with the overlap.
 // Energy dissipated over the step (`dissipated`, J; dem/model.hpp EnergyLedger):
-//   sticking  c_t v_t.v_t' dt                       the dashpot (the spring's energy change is stored, U_t)
-//   sliding   -F_t.v_t' dt - (U_t' - U_t)           work in not kept by the capped spring: mu F_el x slip
-// with U_t = 1/2 S_t |xi|^2 (the rotation keeps |xi|) and v_t' = v_t + kick F_t
-// the sliding velocity at the end of the step through this contact's own half
-// kick (kick = dt/2 x the contact point's mobility, 3.5 / m* for solid
-// spheres): the velocity the step's work is done at.  Not counted: the change
-// of U_t with S_t at fixed xi (S_t grows with the overlap), which no force's work balances.
+//   sticking  c_t v_t.v_t dt                        the dashpot (the spring's energy change is stored, U_t)
+//   sliding   -F_t.v_t dt - (U_t' - U_t)            work in not kept by the capped spring: mu F_el x slip
+// with U_t = 1/2 S_t |xi|^2 (the rotation keeps |xi|) and v_t the drift's
+// velocity.  Velocity Verlet does a force's work at the mean of the drift
+// velocities before and after it; the tally kernels add the second half,
+// -1/2 dt F_d.dv with F_d (`f_diss`: F_t sliding, the dashpot -c_t v_t
+// sticking) and dv the contact point's velocity change over the step from the
+// net force on the particle (dem/forces.hpp).  Not counted here: the change of
+// U_t with S_t at fixed xi (S_t grows with the overlap), which no force's work balances.
 struct MindlinTangential {
   static constexpr const char* kName = "mindlin";
   static constexpr bool kHasHistory = true;
 
   static Vec3 force(const PairCoeffs& c, double s_t, double c_t, double f_n_elastic, const Vec3& n,
-                    const Vec3& v_t, double dt, double kick, Vec3& xi, double& dissipated) {
+                    const Vec3& v_t, double dt, Vec3& xi, double& dissipated, Vec3& f_diss) {
     rotate_into_tangent_plane(xi, n);
     const double xi2_old = norm2(xi);
     xi += dt * v_t;
@@ -48,9 +50,10 @@ struct MindlinTangential {
     f_t *= slip ? limit / std::sqrt(ft2 > 0.0 ? ft2 : 1.0) : 1.0;
     const Vec3 reset = (s_t > 0.0 ? -1.0 / (s_t > 0.0 ? s_t : 1.0) : 0.0) * f_t;
     xi = {slip ? reset.x : xi.x, slip ? reset.y : xi.y, slip ? reset.z : xi.z};
-    const Vec3 v_end = v_t + kick * f_t;
-    const double d_slip = -dot(f_t, v_end) * dt - 0.5 * s_t * (norm2(xi) - xi2_old);
-    dissipated = slip ? d_slip : c_t * dot(v_t, v_end) * dt;
+    const double d_slip = -dot(f_t, v_t) * dt - 0.5 * s_t * (norm2(xi) - xi2_old);
+    dissipated = slip ? d_slip : c_t * norm2(v_t) * dt;
+    const Vec3 dashpot = -c_t * v_t;
+    f_diss = {slip ? f_t.x : dashpot.x, slip ? f_t.y : dashpot.y, slip ? f_t.z : dashpot.z};
     return f_t;
   }
   static double energy(double s_t, const Vec3& xi) { return 0.5 * s_t * norm2(xi); }
@@ -60,9 +63,10 @@ struct MindlinTangential {
 struct NoTangential {
   static constexpr const char* kName = "none";
   static constexpr bool kHasHistory = false;
-  static Vec3 force(const PairCoeffs&, double, double, double, const Vec3&, const Vec3&, double, double, Vec3&,
-                    double& dissipated) {
+  static Vec3 force(const PairCoeffs&, double, double, double, const Vec3&, const Vec3&, double, Vec3&,
+                    double& dissipated, Vec3& f_diss) {
     dissipated = 0;
+    f_diss = {};
     return {};
   }
   static double energy(double, const Vec3&) { return 0.0; }
