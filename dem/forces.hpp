@@ -47,13 +47,10 @@ struct WallBatch {
   double rx[kSize], ry[kSize], rz[kSize];        // the part of that torque the wall feels back (with rolling resistance only)
   double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
   // kTally only: the dissipative forces on the particle (normal dashpot, tangential) and the
-  // tangential one's torque, summed per particle into Workspace::Tally (wall_n, wall_t, wall_tq)
+  // tangential one's torque, and the rolling moment's, summed per particle into Workspace::tally (wall)
   double dnx[kSize], dny[kSize], dnz[kSize], dtx[kSize], dty[kSize], dtz[kSize], dqx[kSize], dqy[kSize], dqz[kSize];
-  double drx[kSize], dry[kSize], drz[kSize];     // and the rolling moment's
-  Vec3* tally_n = nullptr;
-  Vec3* tally_t = nullptr;
-  Vec3* tally_tq = nullptr;
-  Vec3* tally_r = nullptr;
+  double drx[kSize], dry[kSize], drz[kSize];
+  Workspace::ParticleTally* tally = nullptr;
   bool rolling_on_wall = true;  // the wall feels the rolling moment's reaction (ContactModelSpec::rolling_torque_on_walls)
   // the row whose sums are open across flushes
   std::int64_t row = -1;
@@ -146,11 +143,11 @@ void flush_walls(WallBatch& bt, double dt, State& st, const Workspace& ws, Works
       th.dissipated_J[3] += bt.d_n[c];
       th.dissipated_J[4] += bt.d_t[c];
       th.dissipated_J[5] += bt.d_r[c];
-      const std::uint32_t i = bt.i[c];
-      bt.tally_n[i] += Vec3{bt.dnx[c], bt.dny[c], bt.dnz[c]};
-      bt.tally_t[i] += Vec3{bt.dtx[c], bt.dty[c], bt.dtz[c]};
-      bt.tally_tq[i] += Vec3{bt.dqx[c], bt.dqy[c], bt.dqz[c]};
-      bt.tally_r[i] += Vec3{bt.drx[c], bt.dry[c], bt.drz[c]};
+      TallySums& sw = bt.tally[bt.i[c]].wall;
+      sw.n += Vec3{bt.dnx[c], bt.dny[c], bt.dnz[c]};
+      sw.t += Vec3{bt.dtx[c], bt.dty[c], bt.dtz[c]};
+      sw.tq += Vec3{bt.dqx[c], bt.dqy[c], bt.dqz[c]};
+      sw.r += Vec3{bt.drx[c], bt.dry[c], bt.drz[c]};
     }
     ++th.wall_contacts;
     th.max_overlap_ratio = std::max(th.max_overlap_ratio, bt.delta[c] / bt.r[c]);
@@ -355,7 +352,7 @@ struct PairBatch {
   double ratio[kSize];
   double d_n[kSize], d_t[kSize], d_r[kSize];     // dissipated this step (J), kTally only
   // kTally only: the dissipative forces on i (normal dashpot, tangential) and the tangential one's
-  // torques on i and j (Workspace::Tally)
+  // torques on i and j (Workspace::tally)
   double dnx[kSize], dny[kSize], dnz[kSize], dtx[kSize], dty[kSize], dtz[kSize];
   double dqix[kSize], dqiy[kSize], dqiz[kSize], dqjx[kSize], dqjy[kSize], dqjz[kSize];
   double drix[kSize], driy[kSize], driz[kSize], drjx[kSize], drjy[kSize], drjz[kSize];  // rolling (dissipative part)
@@ -444,11 +441,10 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   }
   std::fill(th.f.begin(), th.f.end(), Vec3{});
   std::fill(th.t.begin(), th.t.end(), Vec3{});
-  [[maybe_unused]] Workspace::Tally& T = ws.tally;
+  [[maybe_unused]] Workspace::ParticleTally* const T = ws.tally.data();
   if constexpr (kTally) {
-    for (std::int64_t i = a; i < b; ++i)
-      T.pair_n[i] = T.pair_t[i] = T.pair_tq[i] = T.pair_r[i] = T.wall_n[i] = T.wall_t[i] = T.wall_tq[i] = T.wall_r[i] = Vec3{};
-    for (auto* v : {&th.tally_f_n, &th.tally_f_t, &th.tally_t_t, &th.tally_t_r}) std::fill(v->begin(), v->end(), Vec3{});
+    for (std::int64_t i = a; i < b; ++i) T[i] = {};
+    std::fill(th.tally.begin(), th.tally.end(), TallySums{});
   }
   for (auto& wl : th.wall_loads) wl = {};
   th.pair_contacts = th.wall_contacts = 0;
@@ -481,8 +477,7 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   PairBatch batch;
   WallBatch walls;
   walls.rolling_on_wall = model.contact.rolling_torque_on_walls;
-  if constexpr (kTally)
-    walls.tally_n = T.wall_n.data(), walls.tally_t = T.wall_t.data(), walls.tally_tq = T.wall_tq.data(), walls.tally_r = T.wall_r.data();
+  if constexpr (kTally) walls.tally = T;
   int nb = 0;  // touching pairs in the batch (a local: the stores into the batch cannot alias it)
   int na = 0;  // apart candidates in batch.apart
   // the batch's contacts: gathered, evaluated, then added to both particles, history stored back
@@ -526,22 +521,16 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
       }
       if constexpr (kTally) {
         const Vec3 dn{batch.dnx[c], batch.dny[c], batch.dnz[c]}, dtf{batch.dtx[c], batch.dty[c], batch.dtz[c]};
-        T.pair_n[i] += dn;
-        T.pair_t[i] += dtf;
-        T.pair_tq[i] += Vec3{batch.dqix[c], batch.dqiy[c], batch.dqiz[c]};
-        T.pair_r[i] += Vec3{batch.drix[c], batch.driy[c], batch.driz[c]};
-        const Vec3 dqj{batch.dqjx[c], batch.dqjy[c], batch.dqjz[c]}, drj{batch.drjx[c], batch.drjy[c], batch.drjz[c]};
-        if (static_cast<std::int64_t>(j) < b) {
-          T.pair_n[j] -= dn;
-          T.pair_t[j] -= dtf;
-          T.pair_tq[j] += dqj;
-          T.pair_r[j] += drj;
-        } else {
-          th.tally_f_n[j - side_lo] -= dn;
-          th.tally_f_t[j - side_lo] -= dtf;
-          th.tally_t_t[j - side_lo] += dqj;
-          th.tally_t_r[j - side_lo] += drj;
-        }
+        TallySums& si = T[i].pair;
+        si.n += dn;
+        si.t += dtf;
+        si.tq += Vec3{batch.dqix[c], batch.dqiy[c], batch.dqiz[c]};
+        si.r += Vec3{batch.drix[c], batch.driy[c], batch.driz[c]};
+        TallySums& sj = static_cast<std::int64_t>(j) < b ? T[j].pair : th.tally[j - side_lo];
+        sj.n -= dn;
+        sj.t -= dtf;
+        sj.tq += Vec3{batch.dqjx[c], batch.dqjy[c], batch.dqjz[c]};
+        sj.r += Vec3{batch.drjx[c], batch.drjy[c], batch.drjz[c]};
       }
       if constexpr (Law::kTangentialHistory) hist_xi[batch.k[c]] = batch.xi[c];
       if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
@@ -629,7 +618,7 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
 // rest is -1/2 dt F_d.du summed over contacts, per particle
 // -1/2 dt (F_d,i.dv_i + T_d,i.dw_i) with F_d,i, T_d,i the dissipative forces on i
 // and their torque, and -1/2 dt M_d,i.dw_i for the rolling moments
-// (Workspace::Tally).  Not included: a moving wall's own velocity change at the
+// (Workspace::tally).  Not included: a moving wall's own velocity change at the
 // contact point (|w_wall| |v| dt, small against du).
 template <bool kTally>
 void chunk_finish(const Model& model, State& st, Workspace& ws, int chunk, int /*member*/) {
@@ -647,12 +636,13 @@ void chunk_finish(const Model& model, State& st, Workspace& ws, int chunk, int /
         tq[i] += tu.t[static_cast<std::size_t>(i - tu.lo)];
       }
       if constexpr (kTally) {
-        Workspace::Tally& T = ws.tally;
         for (std::int64_t i = lo; i < hi; ++i) {
-          T.pair_n[i] += tu.tally_f_n[static_cast<std::size_t>(i - tu.lo)];
-          T.pair_t[i] += tu.tally_f_t[static_cast<std::size_t>(i - tu.lo)];
-          T.pair_tq[i] += tu.tally_t_t[static_cast<std::size_t>(i - tu.lo)];
-          T.pair_r[i] += tu.tally_t_r[static_cast<std::size_t>(i - tu.lo)];
+          TallySums& s = ws.tally[static_cast<std::size_t>(i)].pair;
+          const TallySums& o = tu.tally[static_cast<std::size_t>(i - tu.lo)];
+          s.n += o.n;
+          s.t += o.t;
+          s.tq += o.tq;
+          s.r += o.r;
         }
       }
     }
@@ -660,16 +650,16 @@ void chunk_finish(const Model& model, State& st, Workspace& ws, int chunk, int /
   if constexpr (kTally) {
     const double dt = model.dt_s;
     const Vec3 g = model.gravity_m_s2;
-    const Workspace::Tally& T = ws.tally;
     double pn = 0, pt = 0, pr = 0, wn = 0, wt = 0, wr = 0;
     for (std::int64_t i = a; i < b; ++i) {
       const Vec3 dv = dt * (P.inv_mass[i] * f[i] + g), dw = (dt * P.inv_inertia[i]) * tq[i];
-      pn += dot(T.pair_n[i], dv);
-      pt += dot(T.pair_t[i], dv) + dot(T.pair_tq[i], dw);
-      pr += dot(T.pair_r[i], dw);
-      wn += dot(T.wall_n[i], dv);
-      wt += dot(T.wall_t[i], dv) + dot(T.wall_tq[i], dw);
-      wr += dot(T.wall_r[i], dw);
+      const Workspace::ParticleTally& s = ws.tally[static_cast<std::size_t>(i)];
+      pn += dot(s.pair.n, dv);
+      pt += dot(s.pair.t, dv) + dot(s.pair.tq, dw);
+      pr += dot(s.pair.r, dw);
+      wn += dot(s.wall.n, dv);
+      wt += dot(s.wall.t, dv) + dot(s.wall.tq, dw);
+      wr += dot(s.wall.r, dw);
     }
     Workspace::Chunk& th = ws.chunks[static_cast<std::size_t>(chunk)];
     th.dissipated_J[0] -= 0.5 * dt * pn;

@@ -138,6 +138,13 @@ struct StepReport {
   bool rebuilt = false;
 };
 
+// The dissipative parts of a particle's contact forces, summed over contacts (ContactForce::
+// f_dn, f_dt, m_d): the normal dashpots' force, the tangential force's dissipative part and
+// its torque about the centre, the rolling moments' dissipative part.
+struct TallySums {
+  Vec3 n, t, tq, r;
+};
+
 // Scratch: per-chunk outputs, per-member buffers and the cell grid.  Never checkpointed.
 class Team;
 struct Workspace {
@@ -146,7 +153,7 @@ struct Workspace {
   // count only; any team member runs any chunk.
   struct Chunk {
     std::vector<Vec3> f, t;           // force/torque contributions to particles beyond the chunk's rows
-    std::vector<Vec3> tally_f_n, tally_f_t, tally_t_t, tally_t_r;  // the same for Workspace::Tally (the tally kernels only)
+    std::vector<TallySums> tally;     // the same for Workspace::tally's pair sums (the tally kernels only)
     std::int64_t lo = 0, hi = 0;      // particles [lo, hi) are covered by f, t
     std::vector<WallLoad> wall_loads;
     std::int64_t pair_contacts = 0, wall_contacts = 0;
@@ -159,18 +166,13 @@ struct Workspace {
     std::vector<std::uint8_t> accepted;
     std::vector<int> tris;                // list build: triangles near a particle
   };
-  // The tally kernels' dissipative contact forces on each particle, summed over its pair and its
-  // wall contacts apart: the normal dashpots' force, the tangential force's dissipative part and
-  // its torque about the centre, the rolling moments' dissipative part (ContactForce::f_dn, f_dt,
-  // m_d).  With the step's velocity change they give the second half of the dissipated work
-  // (dem/forces.hpp chunk_finish).
-  struct Tally {
-    std::vector<Vec3> pair_n, pair_t, pair_tq, pair_r, wall_n, wall_t, wall_tq, wall_r;
-    void resize(std::size_t n) {
-      for (auto* v : {&pair_n, &pair_t, &pair_tq, &pair_r, &wall_n, &wall_t, &wall_tq, &wall_r}) v->resize(n);
-    }
+  // The tally kernels' dissipative contact forces on each particle, summed over its pair and
+  // over its wall contacts (TallySums); with the step's velocity change they give the second
+  // half of the dissipated work (dem/forces.hpp chunk_finish).  One particle's sums lie together.
+  struct ParticleTally {
+    TallySums pair, wall;
   };
-  Tally tally;
+  std::vector<ParticleTally> tally;
   std::vector<Chunk> chunks;
   std::vector<std::int64_t> row_begin;  // first row of each chunk (chunks+1)
   std::vector<Member> members;          // one per team member

@@ -94,7 +94,7 @@ void Simulation::partition_threads() {
     th.f.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
     th.t.assign(static_cast<std::size_t>(th.hi - th.lo), Vec3{});
     const std::size_t side = model_.energy_tally ? static_cast<std::size_t>(th.hi - th.lo) : 0;
-    for (auto* v : {&th.tally_f_n, &th.tally_f_t, &th.tally_t_t, &th.tally_t_r}) v->assign(side, Vec3{});
+    th.tally.assign(side, TallySums{});
     th.wall_loads.assign(model_.walls.size(), WallLoad{});
   }
   if (model_.energy_tally) ws_.tally.resize(n);

@@ -73,4 +73,4 @@ outlets:
 output:
   snapshot_interval_s: 0.05
   series_interval_s: 0.002
-  energy_balance: true       # tally the contact dissipation: summary.json's energy balance (3-4 % slower)
+  energy_balance: true       # tally the contact dissipation: summary.json's energy balance (about 7 % slower here)
