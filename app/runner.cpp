@@ -26,6 +26,7 @@
 #include "app/estimates.hpp"
 #include "app/sensors.hpp"
 #include "app/sweep.hpp"
+#include "dem/contact/registry.hpp"
 #include "dem/isa.hpp"
 #include "dem/simulation.hpp"
 #include "io/run_output.hpp"
@@ -533,6 +534,7 @@ class Runner {
     u.seed = sc_.seed;
     u.threads = ctl_.threads;
     u.kernel_path = isa::native_build() ? "native" : isa::name(sim_->isa_path());
+    u.contact_model = dem::describe(sc_.model.contact);
     u.step = s.step;
     u.simulated_time_s = s.time_s;
     u.time_step_s = sc_.model.dt_s;

@@ -169,6 +169,7 @@ JsonValue to_json(const Summary& s) {
       {"seed", static_cast<std::int64_t>(s.seed)},
       {"threads", s.threads},
       {"kernel_path", s.kernel_path},
+      {"contact_model", s.contact_model},
       {"step", s.step},
       {"simulated_time_s", s.simulated_time_s},
       {"time_step_s", s.time_step_s},

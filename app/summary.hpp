@@ -113,6 +113,7 @@ struct Summary {
   std::uint64_t seed = 0;
   int threads = 1;
   std::string kernel_path;
+  std::string contact_model;  // dem::describe(ContactModelSpec): the pieces and the Coulomb limit
   std::int64_t step = 0;
   double simulated_time_s = 0, time_step_s = 0;
   double rayleigh_time_s = 0, hertz_contact_time_s = 0, time_step_bound_s = 0;

@@ -35,6 +35,16 @@ struct Interaction {
 };
 
 // What the contact laws read for a pair: derived once from Material and Interaction.
+// Which normal force caps the sliding friction, |F_t| <= mu F (ContactModelSpec::coulomb_limit,
+// dem/contact/tangential.hpp):
+//   total    F = |F_n|, the whole normal force, elastic + dashpot: LIGGGHTS (xmu fabs(Fn)),
+//            LAMMPS (fabs(Fntot)) and, as far as its documentation says, EDEM
+//   elastic  F = max(F_el, 0), the elastic force only (YADE's Mindlin law): a sliding contact
+//            then transmits mu times the normal impulse, the rigid-body result
+enum class CoulombLimit : unsigned char { total, elastic };
+inline constexpr const char* kCoulombLimitNames[] = {"total", "elastic"};
+inline const char* coulomb_limit_name(CoulombLimit l) { return kCoulombLimitNames[static_cast<int>(l)]; }
+
 struct PairCoeffs {
   double E_star = 0;    // effective Young's modulus [(1-v1^2)/E1 + (1-v2^2)/E2]^-1 (Pa)
   double G_star = 0;    // effective shear modulus [2(2-v1)(1+v1)/E1 + 2(2-v2)(1+v2)/E2]^-1 (Pa)
@@ -51,6 +61,9 @@ struct PairCoeffs {
   // sqrt(8 pi gamma E*) (N/m^1.5), the pull-off force over R*, 3/2 pi gamma (N/m)
   double cohesion_pi = 0;
   double pi_gamma = 0, jkr_a0_cube_per_r2 = 0, jkr_adhesion = 0, jkr_pull_off_per_r = 0;
+  // the Coulomb limit (CoulombLimit): 1 on the total normal force, 0 on the elastic; a run-time
+  // coefficient (a double, gathered like the others), not a compiled piece of the law
+  double coulomb_total = 1;
 };
 
 inline double damping_beta(double e) {
@@ -59,8 +72,10 @@ inline double damping_beta(double e) {
   return l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
 }
 
-inline PairCoeffs combine(const Material& a, const Material& b, const Interaction& in) {
+inline PairCoeffs combine(const Material& a, const Material& b, const Interaction& in,
+                          CoulombLimit limit = CoulombLimit::total) {
   PairCoeffs c;
+  c.coulomb_total = limit == CoulombLimit::total ? 1.0 : 0.0;
   c.E_star = 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus_Pa +
                     (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus_Pa);
   c.G_star = 1.0 / (2 * (2 - a.poisson_ratio) * (1 + a.poisson_ratio) / a.youngs_modulus_Pa +
@@ -107,6 +122,13 @@ class MaterialTable {
     rebuild();
   }
 
+  // The Coulomb limit of every pair (the run's ContactModelSpec::coulomb_limit: Simulation sets it).
+  void set_coulomb_limit(CoulombLimit l) {
+    coulomb_limit_ = l;
+    rebuild();
+  }
+  CoulombLimit coulomb_limit() const { return coulomb_limit_; }
+
   int size() const { return static_cast<int>(materials_.size()); }
   const Material& material(int a) const { return materials_[static_cast<size_t>(a)]; }
   const Interaction& interaction(int a, int b) const { return interactions_[index(a, b)]; }
@@ -122,11 +144,12 @@ class MaterialTable {
   void rebuild() {
     pairs_.resize(interactions_.size());
     for (int a = 0; a < size(); ++a)
-      for (int b = 0; b < size(); ++b) pairs_[index(a, b)] = combine(material(a), material(b), interaction(a, b));
+      for (int b = 0; b < size(); ++b) pairs_[index(a, b)] = combine(material(a), material(b), interaction(a, b), coulomb_limit_);
   }
   std::vector<Material> materials_;
   std::vector<Interaction> interactions_;  // size() x size()
   std::vector<PairCoeffs> pairs_;          // size() x size()
+  CoulombLimit coulomb_limit_ = CoulombLimit::total;
 };
 
 }  // namespace augur::dem

@@ -28,6 +28,10 @@ struct ContactModelSpec {
   // whether a wall feels the rolling moment's reaction in its torque (Newton's third law, and
   // the angular momentum balance); EDEM leaves it out of geometry torque by default since 2018
   bool rolling_torque_on_walls = true;
+  // which normal force caps the sliding friction (dem/material.hpp CoulombLimit): total, as
+  // LIGGGHTS, LAMMPS and EDEM; elastic, the rigid-body result (YADE).  A coefficient of every
+  // pair (PairCoeffs::coulomb_total, set by Simulation), not a compiled piece
+  CoulombLimit coulomb_limit = CoulombLimit::total;
 };
 
 struct Model {

@@ -12,6 +12,7 @@ namespace augur::dem {
 
 Simulation::Simulation(Model model, std::uint64_t seed) : model_(std::move(model)), isa_(isa::active()) {
   validate();
+  model_.materials.set_coulomb_limit(model_.contact.coulomb_limit);  // the spec's choice, into every pair
   const ContactKernels k = find_contact_kernels(model_.contact, isa_);
   forces_ = model_.energy_tally ? k.forces_tally : k.forces;
   elastic_energy_ = k.elastic_energy;

@@ -11,6 +11,14 @@
 // E* = E/(1-v^2) and G* = G/(2-v) of the sphere alone (relative error 1e-19),
 // which is what the Hertz summary table assumes for test 2.
 //
+// The Coulomb limit (dem/contact/tangential.hpp): the rigid-body and digitised
+// references of tests 2-6 and 8 assume a sliding contact transmits mu times the
+// normal impulse, which the elastic limit does exactly; those impacts run with
+// coulomb_limit: elastic, stated (setup_of, test 8).  The default, total
+// (mu |F_n|, the peer codes'), is checked on its own result in
+// Test6_TotalCoulombLimitInGrossSliding: its friction impulse is mu times the
+// integral of |F_n|, which with a dashpot exceeds mu m (1 + e) v_n.
+//
 // Also: contact history (tangential springs, sphere-sphere and sphere-wall)
 // is invariant under list rebuilds, particle insertions and reordering.
 #include <gtest/gtest.h>
@@ -54,6 +62,7 @@ Definition definition(int test, const std::string& material) {
 
 ImpactSetup setup_of(const Definition& d) {
   ImpactSetup s;
+  s.contact.coulomb_limit = CoulombLimit::elastic;  // the references' rigid-body friction (above)
   s.sphere = d.mat;
   s.radius = d.radius;
   s.interaction.friction = d.mu;
@@ -383,6 +392,66 @@ TEST(ChungOoi, Test6_ImpactVaryingSpin) {
   }
 }
 
+// The Coulomb limit in gross sliding, on test 6's definition (aluminium alloy,
+// mu = 0.4, e = 0.5, v_n = 0.2 m/s on the rigid plane), the spin large enough
+// that the contact slides throughout (chi = 0.3, 0.6): the friction impulse
+// m |v_x| after the contact is mu times the integral of the limit's normal force,
+//   total    mu int |F_n| dt  (F_n = F_el - c_n v_n, the default: LIGGGHTS, LAMMPS)
+//   elastic  mu int F_el dt = mu m (1 + e) v_n  (the dashpot's impulse is zero: the rigid-body result)
+// to 1e-3 (the integrals summed over the steps, as velocity Verlet applies the forces).
+// With the dashpot the total's integral exceeds the normal impulse (the force
+// is negative before separation): the printed ratio to the rigid-body result.
+TEST(ChungOoi, Test6_TotalCoulombLimitInGrossSliding) {
+  const Definition d = definition(6, "aluminium alloy");
+  for (const CoulombLimit limit : {CoulombLimit::total, CoulombLimit::elastic})
+    for (const double chi : {0.3, 0.6}) {
+      Model m;
+      Interaction in;
+      in.friction = d.mu;
+      in.restitution = d.e;
+      m.materials.add(d.mat, in);
+      m.materials.add(rigid_material(), in);
+      m.materials.set_all_interactions(in);
+      if (limit == CoulombLimit::total) {
+        EXPECT_EQ(m.contact.coulomb_limit, CoulombLimit::total) << "the default";
+      }
+      m.contact.coulomb_limit = limit;
+      const double R = d.radius, vn = 0.2, mass = sphere_mass(d.mat.density_kg_m3, R);
+      const HertzImpact h = hertz_impact(m.materials.pair(0, 1).E_star, R, mass, vn);
+      m.dt_s = h.t_c / 2000;
+      m.gravity_m_s2 = {0, 0, 0};
+      m.max_radius_m = R;
+      m.domain.lo = {-10, -10, -10};
+      m.domain.hi = {10, 10, 10};
+      m.walls.push_back(Wall::plane("plane", {0, 0, 0}, {0, 0, 1}, 1));
+      Simulation sim(m, 1);
+      const double vst = 3.5 * d.mu * (1 + d.e) * vn / chi;  // the contact point's sliding speed
+      sim.add_particle(0, R, {0, 0, R + 3 * vn * m.dt_s}, {0, 0, -vn}, {0, -vst / R, 0});
+      double fn_abs = 0, fn = 0;
+      bool touched = false;
+      for (int k = 0; k < 40000; ++k) {
+        sim.step();
+        const double fz = -sim.report().wall_loads[0].force_N.z;  // the normal force on the sphere
+        if (sim.report().wall_contacts > 0) touched = true;
+        else if (touched) break;
+        fn_abs += std::fabs(fz) * m.dt_s;
+        fn += fz * m.dt_s;
+      }
+      ASSERT_TRUE(touched);
+      const double jt = mass * std::fabs(sim.state().particles.v[0].x);
+      const double rigid = d.mu * mass * (1 + d.e) * vn;
+      std::printf("coulomb_limit %s, chi %.1f: friction impulse %.6e, mu int|F_n| %.6e, rigid body mu m (1+e) v_n %.6e "
+                  "(%+.2f %%), normal impulse / m (1+e) v_n %.6f\n",
+                  coulomb_limit_name(limit), chi, jt, d.mu * fn_abs, rigid, 100 * (jt / rigid - 1), fn / (rigid / d.mu));
+      if (limit == CoulombLimit::total) {
+        EXPECT_NEAR(jt / (d.mu * fn_abs), 1.0, 1e-3) << chi;
+        EXPECT_GT(jt / rigid, 1.005) << chi << ": the dashpot's tension adds to int |F_n|";
+      } else {
+        EXPECT_NEAR(jt / rigid, 1.0, 1e-3) << chi;
+      }
+    }
+}
+
 // Test 7: two identical spheres, +/-0.2 m/s, opposite spins +w / -w about one
 // axis: the contact points move together, so no friction acts and the spins
 // and (zero) tangential velocities are unchanged.  1 % on the spin; the
@@ -431,6 +500,7 @@ TEST(ChungOoi, Test8_TwoDifferentSpheresVaryingSpin) {
   s.r2 = 5 * d.radius;
   s.interaction.friction = d.mu;
   s.interaction.restitution = d.e;
+  s.contact.coulomb_limit = CoulombLimit::elastic;  // the rigid-body reference (the file's header)
   const ImpactSetup s6 = setup_of(d);
   const double vn = 0.2;
   const Csv gross = read_reference_csv("chung_ooi_test6_test8_gross_sliding_analytical.csv");

@@ -53,13 +53,14 @@ struct ContactLaw {
       // every registered dashpot has c ~ sqrt(S m*), so c_t = c_n sqrt(S_t/S_n), a constant of the pair
       const double c_t = c_n * Normal::tangential_damping_ratio(c);
       const double xi2 = norm2(*h.xi);  // the rotation into the tangent plane keeps |xi|
-      f_t = Tangential::force(c, no.s_t, c_t, cn.f_load, k.n, v_t, dt, *h.xi, d_t, f_dt);  // Coulomb limit on the normal load
+      // Coulomb limit on the normal load: elastic (cn.f_load), or total, with the dashpot (tangential.hpp)
+      f_t = Tangential::force(c, no.s_t, c_t, cn.f_load, cn.f_load - c_n * v_n, k.n, v_t, dt, *h.xi, d_t, f_dt);
       // the spring's energy 1/2 S_t xi^2 also changes with S_t(delta) at fixed xi, without any
       // force's work (Mindlin with an overlap-dependent S_t): counted against the dissipation
       d_t += Cohesion::template spring_drop<Normal>(0.5 * xi2, cn, k, v_n, dt);
     }
-    // rolling resistance (its limit mu_r R* F_n, like the Coulomb limit, on the normal load: the
-    // elastic normal force, or the cohesion piece's, cohesion.hpp)
+    // rolling resistance (its limit mu_r R* F_n on the elastic normal load, the cohesion piece's,
+    // cohesion.hpp, whichever force the Coulomb limit takes)
     RollingOut ro;
     if constexpr (kHasRolling) ro = Rolling::moment(c, k, f_t, cn.f_load, no.s_n, dt, h.m_roll);
     // dashpot power c_n v_n^2 at the drift's v_n (the kernels add the step's other half, as for friction)

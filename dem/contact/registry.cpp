@@ -62,6 +62,13 @@ std::string problem(const ContactModelSpec& s, TypeList<C...>) {
 }
 }  // namespace detail
 
+std::string describe(const ContactModelSpec& s) {
+  std::string d = s.normal;
+  for (const std::string* piece : {&s.damping, &s.tangential, &s.rolling, &s.cohesion}) d.append(" / ").append(*piece);
+  d.append(", coulomb_limit ").append(coulomb_limit_name(s.coulomb_limit));
+  return d;
+}
+
 std::string composition_problem(const ContactModelSpec& spec) {
   if (spec.rolling != NoRolling::kName && spec.tangential == NoTangential::kName)
     return "the rolling law '" + spec.rolling + "' needs tangential friction; it takes tangential: " +

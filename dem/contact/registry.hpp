@@ -31,6 +31,10 @@ ContactKernels find_contact_kernels(const ContactModelSpec& spec, isa::Path path
 // it does not take), or empty if they do; the names are not checked.
 std::string composition_problem(const ContactModelSpec& spec);
 
+// The composition and its run-time choices, for logs and summaries:
+// "hertz / restitution / mindlin / none / none, coulomb_limit total"
+std::string describe(const ContactModelSpec& spec);
+
 // Names accepted for each piece, in registration order.
 std::vector<std::string> normal_law_names();
 std::vector<std::string> damping_law_names();
