@@ -60,6 +60,9 @@ const char* kHelp =
     "  --seed S             random seed of the fill\n"
     "  --skip-liggghts      Augur only\n"
     "  --energy-tally       Augur tallies the contact dissipation (the energy balance's kernel)\n"
+    "  --coulomb-limit total|elastic\n"
+    "                       Augur's Coulomb limit (total, LIGGGHTS's xmu |Fn|; elastic: the elastic normal force),\n"
+    "                       in the settle phase, the timed run and the two-body checks (total)\n"
     "  --liggghts PATH      the LIGGGHTS binary (liggghts)\n"
     "  --keep DIR           write the LIGGGHTS input, data, mesh and log into DIR and keep them\n"
     "  --coupling FILE.yaml also time FILE (a scenario with a machine section) shortened to --coupling-end,\n"
@@ -109,6 +112,15 @@ int parse(const std::vector<std::string>& args, Options& o) {
     else if (a == "--seed") { if (!integer(v, 1)) return 2; o.c.seed = static_cast<std::uint64_t>(v); }
     else if (a == "--skip-liggghts") o.skip_liggghts = true;
     else if (a == "--energy-tally") o.c.energy_tally = true;
+    else if (a == "--coulomb-limit") {
+      std::string s;
+      if (!value(s)) return 2;
+      if (s != "total" && s != "elastic") {
+        std::fprintf(stderr, "augur bench screw: --coulomb-limit wants total or elastic, not '%s'\n", s.c_str());
+        return 2;
+      }
+      o.c.coulomb_limit = s == "total" ? dem::CoulombLimit::total : dem::CoulombLimit::elastic;
+    }
     else if (a == "--liggghts") { if (!value(o.liggghts)) return 2; }
     else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
     else if (a == "--out") { if (!value(o.out)) return 2; }
@@ -291,7 +303,8 @@ int screw_command(const std::vector<std::string>& args) {
   };
   out("## screw: " + std::to_string(c.count) + " spheres d " + fmt("%.3g", c.diameter_m * 1e3) + " mm round a screw D " +
       fmt("%.3g", c.outer_diameter_m * 1e3) + " mm turning at " + fmt("%.4g", c.rpm) + " rpm, dt " +
-      fmt("%.3g", c.dt_s * 1e6) + " us, " + std::to_string(c.steps) + " steps timed\n\n");
+      fmt("%.3g", c.dt_s * 1e6) + " us, " + std::to_string(c.steps) + " steps timed; Augur coulomb_limit " +
+      dem::coulomb_limit_name(c.coulomb_limit) + "\n\n");
   if (!o.skip_liggghts) {
     out("two-body checks (no gravity, dt " + fmt("%.3g", c.dt_s * 1e6) + " us, the case's material):\n\n"
         "| test | Augur | LIGGGHTS |\n|---|---:|---:|\n");
@@ -344,14 +357,15 @@ int screw_command(const std::vector<std::string>& args) {
         fmt("%+.1f %%", 100 * (a.xcm_shift_m - l.xcm_shift_m) / l.xcm_shift_m) + " |\n");
   }
   if (!o.skip_liggghts) {
-    // tolerances: the conveyed material is set by the flights' kinematics (5 %);
-    // the torque is friction-dominated, and the two tangential laws differ by
-    // 6-10 % in one oblique impact (the two-body table), so 10 % at best
+    // goals: the conveyed material is set by the flights' kinematics (5 %); the torque,
+    // friction at the flights and the shaft, with the physics matched (coulomb_limit
+    // total, LIGGGHTS's): 3 % (issue 10 item 3; docs/validation/contact_models.md)
     const double dx = std::fabs(a.xcm_shift_m - l.xcm_shift_m) / std::fabs(l.xcm_shift_m);
     const double dt = std::fabs(a.torque_Nm - l.torque_Nm) / std::fabs(l.torque_Nm);
     out("\nconveyed material " + std::string(dx <= 0.05 ? "agrees within" : "DIFFERS by more than") + " 5 %: " +
-        fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.10 ? "agrees within" : "DIFFERS by more than") + " 10 %: " +
-        fmt("%.1f %%", 100 * dt) + "; LIGGGHTS " + std::to_string(l.list_builds) + " list builds\n");
+        fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.03 ? "agrees within" : "DIFFERS by more than") + " 3 %: " +
+        fmt("%.1f %%", 100 * dt) + " (coulomb_limit " + dem::coulomb_limit_name(c.coulomb_limit) + "); LIGGGHTS " +
+        std::to_string(l.list_builds) + " list builds\n");
   }
   out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, energy tally " +
       (c.energy_tally ? "on" : "off") + ", state hash " +

@@ -38,6 +38,7 @@ dem::Model screw_model(const ScrewCase& c, bool turning) {
   in.restitution = c.restitution;
   m.materials.add(mat, in);
   m.contact = {"hertz", "restitution", "mindlin", "none"};
+  m.contact.coulomb_limit = c.coulomb_limit;
   const double L = c.box_length_m, W = c.box_half_width_m;
   m.domain.lo = {0, -W, c.box_z_lo_m};
   m.domain.hi = {L, W, c.box_z_hi_m};

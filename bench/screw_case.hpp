@@ -38,6 +38,9 @@ struct ScrewCase {
   double lattice_jitter_m = 0.25e-3;
   std::uint64_t seed = 20261213;
   bool energy_tally = false;             // tally the contact dissipation (Model::energy_tally)
+  // Augur's Coulomb limit (total: LIGGGHTS's xmu |Fn|), in the settle phase too: the bed both
+  // codes start from is the one Augur settles with it (elastic: main's bench before issue 10 item 3)
+  dem::CoulombLimit coulomb_limit = dem::CoulombLimit::total;
 
   double omega_rad_s() const;            // rotation speed about rotation_axis()
   Vec3 rotation_axis() const { return {-1, 0, 0}; }
