@@ -257,6 +257,9 @@ class Runner {
     if (L.lost > 0)
       say(ctl_.log, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",
           static_cast<long long>(L.lost), L.lost_kg);
+    if (sc_.model.energy_tally && sc_.model.contact.coulomb_limit == dem::CoulombLimit::total)
+      say(ctl_.log, "augur: warning: contact.coulomb_limit total: the energy balance is not exact (the tangential "
+                    "spring's energy near separation has no bound; docs/validation/contact_models.md)\n");
     const std::string where = writes() ? dir_.string() : std::string("the result (no output folder)");
     if (failure_) {
       std::string also;

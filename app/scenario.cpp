@@ -1329,10 +1329,10 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     m.contact.rolling = c.choice("rolling", "none", dem::rolling_law_names());
     m.contact.cohesion = c.choice("cohesion", "none", dem::cohesion_law_names());
     m.contact.rolling_torque_on_walls = c.boolean("rolling_torque_on_walls", true);
-    // which normal force caps the sliding friction (dem/material.hpp CoulombLimit): total, the
-    // peer codes' (LIGGGHTS, LAMMPS, EDEM), or elastic, the rigid-body result
-    m.contact.coulomb_limit = c.choice("coulomb_limit", "total", {"total", "elastic"}) == "elastic" ? dem::CoulombLimit::elastic
-                                                                                                     : dem::CoulombLimit::total;
+    // which normal force caps the sliding friction (dem/material.hpp CoulombLimit): elastic, the
+    // rigid-body result (the default), or total, the peer codes' (LIGGGHTS, LAMMPS, EDEM)
+    m.contact.coulomb_limit = c.choice("coulomb_limit", "elastic", {"elastic", "total"}) == "total" ? dem::CoulombLimit::total
+                                                                                                     : dem::CoulombLimit::elastic;
     if (const std::string why = dem::composition_problem(m.contact); !why.empty()) {
       if (m.contact.rolling != "none" && m.contact.tangential == "none")
         c.fail("rolling", "rolling: none with tangential: none (" + why + ")");

@@ -34,17 +34,18 @@ struct Interaction {
   double cohesion_energy_density_J_m3 = 0;  // cohesion sjkr only: k_c (J/m^3)
 };
 
-// What the contact laws read for a pair: derived once from Material and Interaction.
 // Which normal force caps the sliding friction, |F_t| <= mu F (ContactModelSpec::coulomb_limit,
 // dem/contact/tangential.hpp):
 //   total    F = |F_n|, the whole normal force, elastic + dashpot: LIGGGHTS (xmu fabs(Fn)),
 //            LAMMPS (fabs(Fntot)) and, as far as its documentation says, EDEM
 //   elastic  F = max(F_el, 0), the elastic force only (YADE's Mindlin law): a sliding contact
-//            then transmits mu times the normal impulse, the rigid-body result
+//            then transmits mu times the normal impulse, the rigid-body result; the default
+//            (total's energy tally is not exact: dem/contact/tangential.hpp)
 enum class CoulombLimit : unsigned char { total, elastic };
 inline constexpr const char* kCoulombLimitNames[] = {"total", "elastic"};
 inline const char* coulomb_limit_name(CoulombLimit l) { return kCoulombLimitNames[static_cast<int>(l)]; }
 
+// What the contact laws read for a pair: derived once from Material and Interaction.
 struct PairCoeffs {
   double E_star = 0;    // effective Young's modulus [(1-v1^2)/E1 + (1-v2^2)/E2]^-1 (Pa)
   double G_star = 0;    // effective shear modulus [2(2-v1)(1+v1)/E1 + 2(2-v2)(1+v2)/E2]^-1 (Pa)
@@ -63,7 +64,7 @@ struct PairCoeffs {
   double pi_gamma = 0, jkr_a0_cube_per_r2 = 0, jkr_adhesion = 0, jkr_pull_off_per_r = 0;
   // the Coulomb limit (CoulombLimit): 1 on the total normal force, 0 on the elastic; a run-time
   // coefficient (a double, gathered like the others), not a compiled piece of the law
-  double coulomb_total = 1;
+  double coulomb_total = 0;
 };
 
 inline double damping_beta(double e) {
@@ -73,7 +74,7 @@ inline double damping_beta(double e) {
 }
 
 inline PairCoeffs combine(const Material& a, const Material& b, const Interaction& in,
-                          CoulombLimit limit = CoulombLimit::total) {
+                          CoulombLimit limit = CoulombLimit::elastic) {
   PairCoeffs c;
   c.coulomb_total = limit == CoulombLimit::total ? 1.0 : 0.0;
   c.E_star = 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus_Pa +
@@ -149,7 +150,7 @@ class MaterialTable {
   std::vector<Material> materials_;
   std::vector<Interaction> interactions_;  // size() x size()
   std::vector<PairCoeffs> pairs_;          // size() x size()
-  CoulombLimit coulomb_limit_ = CoulombLimit::total;
+  CoulombLimit coulomb_limit_ = CoulombLimit::elastic;
 };
 
 }  // namespace augur::dem

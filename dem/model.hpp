@@ -28,10 +28,11 @@ struct ContactModelSpec {
   // whether a wall feels the rolling moment's reaction in its torque (Newton's third law, and
   // the angular momentum balance); EDEM leaves it out of geometry torque by default since 2018
   bool rolling_torque_on_walls = true;
-  // which normal force caps the sliding friction (dem/material.hpp CoulombLimit): total, as
-  // LIGGGHTS, LAMMPS and EDEM; elastic, the rigid-body result (YADE).  A coefficient of every
-  // pair (PairCoeffs::coulomb_total, set by Simulation), not a compiled piece
-  CoulombLimit coulomb_limit = CoulombLimit::total;
+  // which normal force caps the sliding friction (dem/material.hpp CoulombLimit): elastic, the
+  // default (the rigid-body result, YADE); total, as LIGGGHTS, LAMMPS and EDEM (its energy tally
+  // is not exact: docs/validation/contact_models.md).  A coefficient of every pair
+  // (PairCoeffs::coulomb_total, set by Simulation), not a compiled piece
+  CoulombLimit coulomb_limit = CoulombLimit::elastic;
 };
 
 struct Model {

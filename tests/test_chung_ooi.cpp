@@ -14,7 +14,7 @@
 // The Coulomb limit (dem/contact/tangential.hpp): the rigid-body and digitised
 // references of tests 2-6 and 8 assume a sliding contact transmits mu times the
 // normal impulse, which the elastic limit does exactly; those impacts run with
-// coulomb_limit: elastic, stated (setup_of, test 8).  The default, total
+// coulomb_limit: elastic, the default, stated (setup_of, test 8).  The other choice, total
 // (mu |F_n|, the peer codes'), is checked on its own result in
 // Test6_TotalCoulombLimitInGrossSliding: its friction impulse is mu times the
 // integral of |F_n|, which with a dashpot exceeds mu m (1 + e) v_n.
@@ -396,8 +396,8 @@ TEST(ChungOoi, Test6_ImpactVaryingSpin) {
 // mu = 0.4, e = 0.5, v_n = 0.2 m/s on the rigid plane), the spin large enough
 // that the contact slides throughout (chi = 0.3, 0.6): the friction impulse
 // m |v_x| after the contact is mu times the integral of the limit's normal force,
-//   total    mu int |F_n| dt  (F_n = F_el - c_n v_n, the default: LIGGGHTS, LAMMPS)
-//   elastic  mu int F_el dt = mu m (1 + e) v_n  (the dashpot's impulse is zero: the rigid-body result)
+//   total    mu int |F_n| dt  (F_n = F_el - c_n v_n: LIGGGHTS, LAMMPS)
+//   elastic  mu int F_el dt = mu m (1 + e) v_n  (the dashpot's impulse is zero: the rigid-body result; the default)
 // to 1e-3 (the integrals summed over the steps, as velocity Verlet applies the forces).
 // With the dashpot the total's integral exceeds the normal impulse (the force
 // is negative before separation): the printed ratio to the rigid-body result.
@@ -412,8 +412,8 @@ TEST(ChungOoi, Test6_TotalCoulombLimitInGrossSliding) {
       m.materials.add(d.mat, in);
       m.materials.add(rigid_material(), in);
       m.materials.set_all_interactions(in);
-      if (limit == CoulombLimit::total) {
-        EXPECT_EQ(m.contact.coulomb_limit, CoulombLimit::total) << "the default";
+      if (limit == CoulombLimit::elastic) {
+        EXPECT_EQ(m.contact.coulomb_limit, CoulombLimit::elastic) << "the default";
       }
       m.contact.coulomb_limit = limit;
       const double R = d.radius, vn = 0.2, mass = sphere_mass(d.mat.density_kg_m3, R);

@@ -531,9 +531,6 @@ inline std::uint64_t legacy_case_hash(const char* cohesion) {
   wall.friction = 0.3;
   m.materials.set_interaction(0, 1, wall);
   m.contact.rolling = "epsd";
-  // the hash below is an older main's, whose only Coulomb limit was the elastic one; the
-  // case is frictional, so it states that limit (the default is now total, issue 10 item 3)
-  m.contact.coulomb_limit = CoulombLimit::elastic;
   if (cohesion) m.contact.cohesion = cohesion;
   m.domain.lo = {-0.03, -0.03, -0.02};
   m.domain.hi = {0.03, 0.03, 0.02};

@@ -255,9 +255,6 @@ TEST(Conservation, AngularMomentumTwoSphereObliqueCollision) {
 TEST(Conservation, ThreadedForcesEqualSerial) {
   ContactModelSpec spec;
   spec.rolling = "epsd";
-  // the gas this test was written for (the elastic limit, main before issue 10 item 3): with the
-  // default, total, it holds 19 pair contacts after 3000 steps, below the 20 the check asks for
-  spec.coulomb_limit = CoulombLimit::elastic;
   Interaction in;
   in.restitution = 0.5;
   in.friction = 0.5;

@@ -1,6 +1,8 @@
 // The Coulomb limit as a named choice (contact.coulomb_limit: total | elastic,
-// dem/material.hpp CoulombLimit; issue 10 item 3): the default is total, the
-// peer codes' (LIGGGHTS xmu fabs(Fn), LAMMPS fabs(Fntot)); the choice reaches
+// dem/material.hpp CoulombLimit; issue 10 item 3): the default is elastic, the
+// rigid-body result; total is the peer codes' (LIGGGHTS xmu fabs(Fn), LAMMPS
+// fabs(Fntot)), not the default because its energy tally is not exact (below,
+// ObliqueImpactEnergyBalance); the choice reaches
 // every pair as a run-time coefficient (PairCoeffs::coulomb_total), not a
 // compiled piece; the loader reads it like the other contact keys.  The
 // physics of each choice: ChungOoi.Test6_TotalCoulombLimitInGrossSliding.
@@ -50,19 +52,20 @@ const app::ScenarioParam* param(const app::Scenario& sc, const std::string& path
 // The default, everywhere a run's contact law is made: the spec, a material
 // table's pairs, a scenario without the key (and `augur params` shows it as
 // the default), and the description in logs and summaries.
-TEST(CoulombLimit, TheDefaultIsTotal) {
-  EXPECT_EQ(ContactModelSpec{}.coulomb_limit, CoulombLimit::total);
+TEST(CoulombLimit, TheDefaultIsElastic) {
+  EXPECT_EQ(ContactModelSpec{}.coulomb_limit, CoulombLimit::elastic);
   MaterialTable t;
   t.add(Material{"a", 5e6, 0.3, 1000});
-  EXPECT_EQ(t.pair(0, 0).coulomb_total, 1.0);
+  EXPECT_EQ(t.pair(0, 0).coulomb_total, 0.0);
+  EXPECT_EQ(PairCoeffs{}.coulomb_total, 0.0);
   const app::Scenario sc = app::parse_scenario(kBase, "climit.yaml");
-  EXPECT_EQ(sc.model.contact.coulomb_limit, CoulombLimit::total);
+  EXPECT_EQ(sc.model.contact.coulomb_limit, CoulombLimit::elastic);
   const app::ScenarioParam* p = param(sc, "contact.coulomb_limit");
   ASSERT_NE(p, nullptr) << "augur params lists contact.coulomb_limit";
-  EXPECT_EQ(p->value, "total");
+  EXPECT_EQ(p->value, "elastic");
   EXPECT_FALSE(p->given);
-  EXPECT_NE(p->expected.find("total, elastic"), std::string::npos) << p->expected;
-  EXPECT_EQ(describe(sc.model.contact), "hertz / restitution / mindlin / none / none, coulomb_limit total");
+  EXPECT_NE(p->expected.find("elastic, total"), std::string::npos) << p->expected;
+  EXPECT_EQ(describe(sc.model.contact), "hertz / restitution / mindlin / none / none, coulomb_limit elastic");
 }
 
 // The choice reaches every pair of the run: the Simulation writes the spec's
@@ -71,20 +74,20 @@ TEST(CoulombLimit, TheSpecReachesEveryPair) {
   Model m;
   m.materials.add(Material{"a", 5e6, 0.3, 1000});
   m.materials.add(Material{"b", 7e6, 0.25, 2000});
-  m.contact.coulomb_limit = CoulombLimit::elastic;
+  m.contact.coulomb_limit = CoulombLimit::total;
   m.dt_s = 1e-5;
   m.max_radius_m = 1e-3;
   m.domain.lo = {0, 0, 0};
   m.domain.hi = {1, 1, 1};
   const Simulation sim(m, 1);
   for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) EXPECT_EQ(sim.model().materials.pair(a, b).coulomb_total, 0.0) << a << b;
+    for (int b = 0; b < 2; ++b) EXPECT_EQ(sim.model().materials.pair(a, b).coulomb_total, 1.0) << a << b;
   MaterialTable t = m.materials;
-  t.set_coulomb_limit(CoulombLimit::elastic);
+  t.set_coulomb_limit(CoulombLimit::total);
   t.add(Material{"c", 1e7, 0.3, 500});
-  EXPECT_EQ(t.pair(2, 0).coulomb_total, 0.0) << "a material added later takes the table's choice";
-  EXPECT_EQ(t.coulomb_limit(), CoulombLimit::elastic);
-  EXPECT_EQ(describe(sim.model().contact), "hertz / restitution / mindlin / none / none, coulomb_limit elastic");
+  EXPECT_EQ(t.pair(2, 0).coulomb_total, 1.0) << "a material added later takes the table's choice";
+  EXPECT_EQ(t.coulomb_limit(), CoulombLimit::total);
+  EXPECT_EQ(describe(sim.model().contact), "hertz / restitution / mindlin / none / none, coulomb_limit total");
 }
 
 // The key: both values, the value shown by augur params, and a bad value
@@ -109,5 +112,51 @@ TEST(CoulombLimitLoader, GoodValuesAndTheRefusal) {
     what = e.what();
   }
   EXPECT_NE(what.find("climit.yaml:4: contact.coulomb_limit: 'elastc'"), std::string::npos) << what;
-  EXPECT_NE(what.find("one of total, elastic"), std::string::npos) << what;
+  EXPECT_NE(what.find("one of elastic, total"), std::string::npos) << what;
+}
+
+// The energy tally with each limit: an oblique impact in gross sliding (the Chung & Ooi test 6
+// sphere, aluminium R = 2.5 mm, v = (1, 0, -0.2) m/s on a rigid plane, no gravity), at three
+// steps: initial energy = final energy + the tally after the sphere has left.  elastic:
+// within 1e-4 of the initial energy (measured +5.4e-5, -1.0e-6, -1.2e-5 at 1e-6, 5e-7,
+// 2.5e-7 s).  total: known failure, recorded, not asserted: the residual is -403, +6.4e-5
+// and -82 x the initial energy (dem/contact/tangential.hpp: near separation the spring holds
+// mu |F_n| / S_t with S_t -> 0, its energy has no bound, and the tally's terms for it are
+// differences of huge numbers); the forces are the peer codes'.
+TEST(CoulombLimit, ObliqueImpactEnergyBalance) {
+  for (CoulombLimit lim : {CoulombLimit::elastic, CoulombLimit::total})
+    for (double dt : {1e-6, 5e-7, 2.5e-7}) {
+      Model m;
+      Interaction in;
+      in.friction = 0.4;
+      in.restitution = 0.5;
+      m.materials.add(Material{"aluminium", 7e10, 0.33, 2700}, in);
+      m.materials.add(Material{"rigid", 1e30, 0.3, 7800}, in);
+      m.materials.set_all_interactions(in);
+      m.contact.coulomb_limit = lim;
+      m.gravity_m_s2 = {0, 0, 0};
+      m.dt_s = dt;
+      m.max_radius_m = 0.0025;
+      m.energy_tally = true;
+      m.domain.lo = {-1, -1, -1};
+      m.domain.hi = {1, 1, 1};
+      m.walls.push_back(Wall::plane("floor", {0, 0, 0}, {0, 0, 1}, 1));
+      Simulation s(m, 1);
+      s.add_particle(0, 0.0025, {0, 0, 0.0025 + 1e-6}, {1.0, 0, -0.2}, {0, 0, 0});
+      const double e0 = s.energies().total();
+      bool touched = false;
+      for (int k = 0; k < static_cast<int>(2e-4 / dt); ++k) {
+        s.step();
+        touched = touched || s.report().wall_contacts > 0;
+      }
+      ASSERT_TRUE(touched);
+      ASSERT_EQ(s.report().wall_contacts, 0) << "the sphere has left";
+      const double dissipated = s.state().energy.dissipated_J(), residual = e0 - s.energies().total() - dissipated;
+      std::printf("oblique impact, coulomb_limit %s, dt %.2e s: dissipated %.4f of the energy, residual %+.3e of it\n",
+                  coulomb_limit_name(lim), dt, dissipated / e0, residual / e0);
+      if (lim == CoulombLimit::elastic) {
+        EXPECT_LT(std::fabs(residual), 1e-4 * e0) << dt;
+        EXPECT_GT(dissipated, 0.1 * e0) << "the impact slides: the tally has something to count";
+      }
+    }
 }

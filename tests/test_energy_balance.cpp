@@ -228,17 +228,6 @@ TEST(Dissipation, TurningDrumBalancesWithTheRollingReactionOnOrOff) {
     m.materials.add(Material{"grains", 5e6, 0.3, 1000}, in);
     m.contact.rolling = rolling;
     m.contact.rolling_torque_on_walls = on;
-    // Known failure with the default Coulomb limit, total (issue 10 item 3), recorded: the
-    // residual does not shrink to 0.6 of itself at half the step for cdt (+1.007 % of the work
-    // at 1e-5 s, -0.681 % at 5e-6 s: 0.68) and edem_rvd (+0.981 %, -0.886 %: 0.90); edem_standard
-    // passes (+1.876 %, +0.488 %), epsd -2.830 %, -3.763 %.  With elastic (this test's setting):
-    // cdt +2.684 %, +1.270 %; edem_standard +3.805 %, +1.976 %; edem_rvd +2.608 %, +1.258 %;
-    // epsd -1.027 %, -1.896 %.  So total's residual is the smaller at both steps for the three
-    // constant-torque laws, but changes sign between them: its first-order part is smaller
-    // and no longer dominates at these steps.  Not explained (the tally's sliding term,
-    // -F_t.v_t' dt - dU_t, does not depend on the limit's force); this test states the elastic
-    // limit, under which it was written (docs/validation/contact_models.md)
-    m.contact.coulomb_limit = CoulombLimit::elastic;
     m.gravity_m_s2 = {0, -9.81, 0};
     m.domain.lo = {-0.03, -0.03, -0.01};
     m.domain.hi = {0.03, 0.03, 0.01};

@@ -53,8 +53,10 @@ struct ContactLaw {
       // every registered dashpot has c ~ sqrt(S m*), so c_t = c_n sqrt(S_t/S_n), a constant of the pair
       const double c_t = c_n * Normal::tangential_damping_ratio(c);
       const double xi2 = norm2(*h.xi);  // the rotation into the tangent plane keeps |xi|
-      // Coulomb limit on the normal load: elastic (cn.f_load), or total, with the dashpot (tangential.hpp)
-      f_t = Tangential::force(c, no.s_t, c_t, cn.f_load, cn.f_load - c_n * v_n, k.n, v_t, dt, *h.xi, d_t, f_dt);
+      // Coulomb limit on the normal load: elastic (cn.f_load), or total, with the dashpot
+      // (tangential.hpp): f_n with the cohesion piece's load for the elastic force (f_n itself
+      // without cohesion: no second product c_n v_n, so the elastic limit's rounding is as before)
+      f_t = Tangential::force(c, no.s_t, c_t, cn.f_load, f_n + (cn.f_load - no.f_el), k.n, v_t, dt, *h.xi, d_t, f_dt);
       // the spring's energy 1/2 S_t xi^2 also changes with S_t(delta) at fixed xi, without any
       // force's work (Mindlin with an overlap-dependent S_t): counted against the dissipation
       d_t += Cohesion::template spring_drop<Normal>(0.5 * xi2, cn, k, v_n, dt);

@@ -17,8 +17,13 @@ namespace augur::dem {
 // F, the normal force that caps the friction, is the pair's choice (PairCoeffs::coulomb_total,
 // dem/material.hpp CoulombLimit; the scenario's contact.coulomb_limit):
 //   total    F = |F_load - c_n v_n|: the load-bearing normal force with the normal dashpot, as
-//            LIGGGHTS (xmu * fabs(Fn), Fn = Fn_contact + Fn_damping) and LAMMPS (fabs(Fntot));
-//            the default.  F_load is the cohesion piece's load (cohesion.hpp): the normal law's
+//            LIGGGHTS (xmu * fabs(Fn), Fn = Fn_contact + Fn_damping) and LAMMPS (fabs(Fntot)).
+//            The spring then holds mu |F_n| / S_t at the limit, and near separation, where
+//            S_t ~ sqrt(delta) -> 0 while the dashpot's pull -c_n v_n ~ delta^(1/4) does not,
+//            its energy (mu F_n)^2 / (2 S_t) has no bound: the forces are the peer codes', but
+//            the energy tally's terms (the spring's change, spring_drop) become large
+//            differences and the balance is not exact (an oblique impact's residual reached
+//            400 x its energy at one step; docs/validation/contact_models.md).  F_load is the cohesion piece's load (cohesion.hpp): the normal law's
 //            elastic force without cohesion, with sjkr too (its attraction is not in the limit:
 //            LIGGGHTS's tangential_reduce off), and F_JKR + 2 F_pull-off with jkr (Thornton &
 //            Yin; LAMMPS's JKR takes fabs(Fne + 2 F_pulloff), the elastic force with no dashpot:
@@ -27,7 +32,7 @@ namespace augur::dem {
 //            at first touch and negative (tension) before separation, but its impulse over a
 //            contact is zero (c_n depends on the overlap only), so a sliding contact transmits
 //            exactly mu times the normal impulse m*(1 + e) v_n, the rigid-body result (Chung &
-//            Ooi tests 4-6, 8).  With `total` the friction impulse is mu int |F_n| dt instead,
+//            Ooi tests 4-6, 8); the default.  With `total` the friction impulse is mu int |F_n| dt instead,
 //            larger by the dashpot's share: O(1 - e) for an impact
 // (a select, not a branch: the force loop vectorises with either).
 // The spring, not spring + dashpot, is reset to the limit: resetting
