@@ -50,7 +50,12 @@ inlets:
     region: {box: {lo_m: [0.016, -0.008, 0.016], hi_m: [0.032, 0.008, 0.034]}}
     mass_rate_kg_s: 0.002
     material: pellets
-    size: {diameter_m: 0.002}
+    # 2.5 mm pellets: the flights clear the bore by only 0.64-0.72 mm (measured on the two STL
+    # files at the pose below), and 2 mm pellets are drawn into that nip at t = 0.33 s and
+    # squeezed past the overlap limit (health.max_overlap_ratio) with every seed tried and at
+    # E = 5, 20 or 50 MPa alike: a geometric pinch, which a real feeder answers by crushing
+    # the pellet or stalling.  2.5 mm pellets are pushed out of it (peak overlap 0.04 R)
+    size: {diameter_m: 0.0025}
 outlets:
   - name: discharge
     region: {box: {lo_m: [-0.04, -0.025, 0.05], hi_m: [-0.016, 0.025, 0.10]}}   # below the hole in the bottom of the bore
