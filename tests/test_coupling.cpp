@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <vector>
 
 #include "coupling/dem_shaft_exchange.hpp"
@@ -228,6 +229,100 @@ TEST(ShaftTrain, RigidCouplingIsTheStiffLimit) {
   }
   for (std::size_t i = 1; i < err.size(); ++i) EXPECT_LT(err[i], err[i - 1] / 5) << "converges to the rigid joint";
   EXPECT_LT(err.back(), 1e-4);
+}
+
+// The drive train's torsional mode against the two-inertia closed form: a twist rate
+// phi' = 1 rad/s set between the rotor (J_r = 0.01 kg m^2, through N = 10) and the screw
+// (J_s = 0.5), no motor, no load, no friction, a lossless gearbox.  With a = 1/J_s + 1/(N^2 J_r)
+//   phi'' = -a (k phi + c phi'),  omega_c = sqrt(k a),  decay rate sigma = c a / 2,
+//   damped frequency omega_d = sqrt(omega_c^2 - sigma^2)
+// (k = 2000 N m/rad: omega_c = 77.46 rad/s, period 81 ms).  Undamped, the period measured
+// over 10 cycles (upward zero crossings of T_c, interpolated) matches 2 pi / omega_c within
+// 1e-3 at the train's own step 0.1 / omega_c, converging at second order (semi-implicit Euler:
+// omega_h = omega_c (1 + (omega_c h)^2 / 24 + ...), 4.2e-4 at that step; the ratio of the errors
+// at h and h/2 within 3-5), and the peaks neither grow nor decay (explicit Euler would grow them
+// by (1 + (omega h)^2)^(1/2) a step: 65 % over 10 cycles).  Damped (c = 2 zeta sqrt(k / a),
+// zeta = 0.05), the peaks of T_c fall by exp(-sigma T_d) a cycle within 1 %, and the period
+// is the scheme's closed form (below) within 1e-4, which converges to T_d at first order (the
+// damper is taken at the start of the step): within 5e-3 at the train's step.
+TEST(ShaftTrain, TorsionalModeMatchesTheTwoInertiaFormula) {
+  const double Jr = 0.01, Js = 0.5, N = 10, k = 2000;
+  const double a = 1 / Js + 1 / (N * N * Jr), wc = std::sqrt(k * a);
+  struct Cycle {
+    double period_s = 0, first_peak_Nm = 0, last_peak_Nm = 0, peak_ratio = 0;
+  };
+  auto run = [&](double c, double h, int cycles) {
+    machine::ShaftTrainParams p;
+    p.rotor_inertia_kg_m2 = Jr;
+    p.screw_inertia_kg_m2 = Js;
+    p.gear.ratio = N;
+    p.gear.losses_on = false;
+    p.coupling = {true, k, c};
+    machine::ShaftTrain t(p);
+    machine::ShaftTrainState st = t.state();
+    st.rotor_speed_rad_s = N * 1.0;  // gearbox output at 1 rad/s, the screw at rest
+    t.set_state(st);
+    std::vector<double> up, peaks;  // upward zero crossings (s); |T_c| peak of each cycle
+    double prev = 0, peak = 0, time = 0;
+    while (static_cast<int>(up.size()) <= cycles) {
+      t.step(h, 0.0, 0.0);
+      time += h;
+      const double T = t.coupling_torque_Nm();
+      peak = std::max(peak, std::fabs(T));
+      if (prev < 0 && T >= 0) {
+        up.push_back(time - h * T / (T - prev));
+        peaks.push_back(peak);
+        peak = 0;
+      }
+      prev = T;
+    }
+    Cycle r;
+    r.period_s = (up.back() - up.front()) / static_cast<double>(cycles);
+    r.first_peak_Nm = peaks[1];  // the first full cycle's
+    r.last_peak_Nm = peaks.back();
+    r.peak_ratio = std::pow(r.last_peak_Nm / r.first_peak_Nm, 1.0 / static_cast<double>(peaks.size() - 2));
+    return r;
+  };
+  const double h = 0.1 / wc;
+  {
+    machine::ShaftTrainParams p;
+    p.rotor_inertia_kg_m2 = Jr;
+    p.screw_inertia_kg_m2 = Js;
+    p.gear.ratio = N;
+    p.gear.losses_on = false;
+    p.coupling = {true, k, 0};
+    EXPECT_NEAR(machine::ShaftTrain(p).max_step_s(), h, 1e-12 * h) << "the train's own bound is 0.1 / omega_c";
+  }
+  const double T0 = 2 * std::numbers::pi / wc;
+  const Cycle c1 = run(0, h, 10), c2 = run(0, h / 2, 10);
+  const double e1 = c1.period_s / T0 - 1, e2 = c2.period_s / T0 - 1;
+  std::printf("torsional mode: period %.6f s at h, %.6f s at h/2 (closed form %.6f s): %+.2e, %+.2e; peaks %.4f -> %.4f N m\n",
+              c1.period_s, c2.period_s, T0, e1, e2, c1.first_peak_Nm, c1.last_peak_Nm);
+  EXPECT_LT(std::fabs(e1), 1e-3);
+  EXPECT_GT(e1 / e2, 3.0) << "second order";
+  EXPECT_LT(e1 / e2, 5.0) << "second order";
+  EXPECT_NEAR(c1.last_peak_Nm / c1.first_peak_Nm, 1.0, 1e-3) << "no growth, no decay";
+  EXPECT_NEAR(c1.first_peak_Nm, k / wc, 0.01 * k / wc) << "T_c peak k phi'_0 / omega_c";
+  const double zeta = 0.05, c = 2 * zeta * std::sqrt(k / a), sigma = c * a / 2, wd = std::sqrt(wc * wc - sigma * sigma);
+  const double Td = 2 * std::numbers::pi / wd, ratio_ref = std::exp(-sigma * Td);
+  // the scheme's own damped mode: v' = v (1 - 2 sigma h) - omega_c^2 h x, x' = x + h v' has
+  // eigenvalues r e^(+-i th), r^2 = 1 - 2 sigma h, 2 r cos(th) = 2 - (omega_c h)^2 - 2 sigma h
+  auto scheme_period = [&](double step) {
+    const double r = std::sqrt(1 - 2 * sigma * step);
+    return 2 * std::numbers::pi * step / std::acos((2 - wc * wc * step * step - 2 * sigma * step) / (2 * r));
+  };
+  const Cycle d1 = run(c, h, 6), d2 = run(c, h / 2, 6);
+  const double f1 = d1.period_s / Td - 1, f2 = d2.period_s / Td - 1;
+  std::printf("damped (zeta 0.05): period %.6f s at h, %.6f at h/2 (closed form %.6f s; the scheme's %.6f, %.6f): %+.2e, "
+              "%+.2e; peak ratio a cycle %.5f (%.5f)\n",
+              d1.period_s, d2.period_s, Td, scheme_period(h), scheme_period(h / 2), f1, f2, d1.peak_ratio, ratio_ref);
+  // the damper is explicit (first order: -2.9e-3 at the train's step, half that at h/2)
+  EXPECT_NEAR(d1.period_s / scheme_period(h), 1.0, 1e-4) << "Bullet integrates the train as semi-implicit Euler";
+  EXPECT_NEAR(d2.period_s / scheme_period(h / 2), 1.0, 1e-4);
+  EXPECT_LT(std::fabs(f1), 5e-3);
+  EXPECT_GT(f1 / f2, 1.7) << "first order with the damper";
+  EXPECT_LT(f1 / f2, 2.6);
+  EXPECT_NEAR(d1.peak_ratio / ratio_ref, 1.0, 0.01);
 }
 
 // Rigid coupling with a torque limiter: a blocked screw.  The slip clutch passes

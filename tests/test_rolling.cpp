@@ -19,10 +19,12 @@
 // starts at its static overlap so there is no drop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "app/scenario.hpp"
 #include "verification_helpers.hpp"
@@ -396,6 +398,102 @@ TEST(Rolling, RollingTorqueOnWallsIsAStatedChoice) {
   // the sphere rolls along +x (w_y > 0): the moment on it is -y, its reaction on the floor +y
   EXPECT_NEAR(torque[1].y - torque[0].y, mu_r * kR * f_n, 1e-9 * mu_r * kR * f_n);
   EXPECT_NEAR(torque[1].x - torque[0].x, 0.0, 1e-12);
+}
+
+// A rotating wall's surface velocity, and every rolling law in a concave contact: a sphere
+// (R = 10 mm) starts at rest at the bottom of a drum (radius R_d = 0.1 m, axis y) turning at
+// w_d = 2 rad/s.  It slides until its contact point moves with the drum's surface, then rolls
+// in place on it, carried up the rising side (-x) until gravity balances the friction, and
+// rocks about that angle as a rolling pendulum (period 2 pi sqrt(7 (R_d - R) / (5 g)) = 0.71 s,
+// swing +-7 deg, barely damped).  Over whole swings (between the first and the last upward
+// crossing of the mean angle, 1-8 s) the sphere's tangential and spin equations average to
+//   <F_t> = m g <sin theta>,   <F_t> g_c = mu_r L <F_n>,   <F_n> = m g <cos theta> + m <rho theta'^2>
+//     =>  <sin theta> = mu_r (L / g_c) (<cos theta> + <rho theta'^2> / g)
+// with g_c = R - delta the centre-to-contact distance, rho the centre's distance from the axis
+// and L the law's arm (R for cdt, edem_rvd and epsd against a wall; g_c for edem_standard); at
+// rest tan(theta) = mu_r L / g_c, and the swing's centripetal load lifts the mean angle 0.6 %
+// above it.  The mean spin is w_d R_d / g_c: the wall's surface velocity at the contact point
+// (w_d R_d; taken at the centre's radius R_d - R it would be 10 % less).  Checked: the spin
+// within 1e-4 (measured 1e-6), the balance within 1e-3 (measured -6e-5; an arm R/2 would be 50 %
+// off), the mean angle within 1 % of the angle at rest, and theta = 0 without rolling
+// resistance.  The relative rotation w_s - w_d and
+// the sphere's own w_s point the same way here, so the four laws stand at the same angle.
+TEST(Rolling, TurningDrumCarriesASphereToTanThetaEqualToMuR) {
+  const double Rd = 0.1, wd = 2.0, mu_r = 0.1, dt = 2e-5;
+  for (const char* law : {"none", "cdt", "edem_standard", "edem_rvd", "epsd"}) {
+    const bool rolling = std::string(law) != "none";
+    Model m;
+    Interaction in;
+    in.friction = 0.5;
+    in.rolling_friction = rolling ? mu_r : 0.0;
+    in.restitution = 0.5;
+    m.materials.add(Material{"glass", kE, kNu, kRho}, in);
+    m.materials.add(rigid_material(), in);
+    m.materials.set_all_interactions(in);
+    m.contact.rolling = law;
+    m.gravity_m_s2 = {0, 0, -kG};
+    m.dt_s = dt;
+    m.max_radius_m = kR;
+    m.domain.lo = {-0.15, -0.05, -0.15};
+    m.domain.hi = {0.15, 0.05, 0.15};
+    Wall drum = Wall::cylinder("drum", {0, 0, 0}, {0, 1, 0}, Rd, true, 1);
+    drum.motion.kind = WallMotion::Kind::rotate;
+    drum.motion.axis = {0, 1, 0};
+    drum.motion.omega_rad_s = wd;
+    m.walls.push_back(drum);
+    const double g_c = static_gap(0);  // the static overlap under m g (a flat wall's, R* = R)
+    Simulation s(m, 1);
+    s.add_particle(0, kR, {0, 0, -(Rd - g_c)});
+    s.run(static_cast<std::int64_t>(1.0 / dt));
+    const std::int64_t n = static_cast<std::int64_t>(7.0 / dt);
+    std::vector<double> th(static_cast<std::size_t>(n)), w(static_cast<std::size_t>(n)), rho(th.size());
+    for (std::size_t k = 0; k < th.size(); ++k) {
+      s.step();
+      const auto& P = s.state().particles;
+      th[k] = std::atan2(-P.x[0].x, -P.x[0].z);
+      rho[k] = std::hypot(P.x[0].x, P.x[0].z);
+      w[k] = P.omega[0].y;
+    }
+    // means over whole swings: between the first and the last upward crossing of the mean
+    double theta = 0, spin = 0;
+    std::size_t first = 0, last = th.size();
+    for (int pass = 0; pass < 2; ++pass) {
+      theta = spin = 0;
+      for (std::size_t k = first; k < last; ++k) theta += th[k], spin += w[k];
+      theta /= static_cast<double>(last - first);
+      spin /= static_cast<double>(last - first);
+      std::size_t f = 0, l = 0;
+      for (std::size_t k = 1; k < th.size(); ++k)
+        if (th[k - 1] < theta && th[k] >= theta) (f == 0 ? f : l) = k;
+      ASSERT_GT(l, f + static_cast<std::size_t>(5.0 / dt)) << law << ": the swing spans the window";
+      first = f, last = l;
+    }
+    const auto [lo, hi] = std::minmax_element(th.begin(), th.end());
+    // the balance over whole swings: <sin> = mu_r (L / g_c) (<cos> + <rho theta'^2> / g), the normal
+    // force with the swing's centripetal part (it makes theta's mean 0.5 % larger than at rest)
+    double sin_m = 0, cos_m = 0, cen = 0;
+    for (std::size_t k = first; k < last; ++k) {
+      const double rate = (th[k] - th[k - 1]) / dt;
+      sin_m += std::sin(th[k]), cos_m += std::cos(th[k]), cen += rho[k] * rate * rate;
+    }
+    const double nw = static_cast<double>(last - first);
+    sin_m /= nw, cos_m /= nw, cen /= nw;
+    const double L = std::string(law) == "edem_standard" ? g_c : kR;
+    const double balance = rolling ? mu_r * L / g_c * (cos_m + cen / kG) : 0.0;
+    const double theta_ref = rolling ? std::atan(mu_r * L / g_c) : 0.0, spin_ref = wd * Rd / g_c;
+    std::printf("drum, rolling %-13s: theta %.4f deg (at rest %.4f; swing %.2f to %.2f), <sin> %.6f (balance %.6f, "
+                "%+.3f %%), spin %.4f rad/s (%.4f, %+.4f %%)\n",
+                law, theta * 180 / std::numbers::pi, theta_ref * 180 / std::numbers::pi, *lo * 180 / std::numbers::pi,
+                *hi * 180 / std::numbers::pi, sin_m, balance, rolling ? 100 * (sin_m / balance - 1) : 0.0, spin, spin_ref,
+                100 * (spin / spin_ref - 1));
+    EXPECT_NEAR(spin / spin_ref, 1.0, 1e-4) << law;
+    if (rolling) {
+      EXPECT_NEAR(sin_m / balance, 1.0, 1e-3) << law;
+      EXPECT_NEAR(theta / theta_ref, 1.0, 0.01) << law << ": near the angle at rest";
+    } else {
+      EXPECT_NEAR(sin_m, 0.0, 1e-4);
+    }
+  }
 }
 
 // The laws by name in a scenario, the wall-torque choice, and the refusals:
