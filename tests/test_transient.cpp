@@ -5,13 +5,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <vector>
 
 #include "app/runner.hpp"
 #include "app/scenario.hpp"
 #include "app/transient.hpp"
 #include "machine/drive.hpp"
+#include "verification_helpers.hpp"
 
 namespace {
 
@@ -100,20 +103,57 @@ TEST(Transient, SeriesWithoutMachineColumnsIsRefused) {
   EXPECT_THROW(transient_metrics(t, TransientInputs{}), std::runtime_error);
 }
 
-// A no-load DOL start of the 15 W motor of scenarios/screw_startup_dol.yaml (one grain in the
-// trough, bearings and gear losses off, a rigid coupling).  The train is then one inertia,
-// J = J_rotor + J_screw/N², and the time to 95 % speed is t = ∫ J dω/T(ω) from 0 to 0.95 ω_ref
-// with T(ω) the fitted circuit's torque (quasi-static, as the drive model).  The peak current
-// is the circuit's locked-rotor current (the first row after switch-on).
-// Tolerances: 2 % on the time (series rows every 0.22 ms of a 38 ms start: 0.6 %; the staggered
-// exchange every interval_steps: < 0.5 %); 1 % on the current (the first row is ≤ 0.2 ms in).
-TEST(Transient, NoLoadDirectOnLineStartMatchesTheTorqueIntegral) {
+// A no-load DOL start against the reference torque curve: scenarios/screw_startup_dol.yaml
+// (one grain in the trough, bearings and gear losses off, a rigid coupling) with its motor
+// replaced by the 5 hp 400 V 50 Hz preset's equivalent circuit, given as `circuit:` from
+// induction_motor_preset_parameters_modelica_buildings.csv (Ls and Lr there are the full
+// inductances: the leakages are Ls - Lm and Lr - Lm).  The train is one inertia,
+// J = J_rotor + J_screw/N^2, and the time to 95 % speed is t = int J dw / T(w) from 0 to
+// 0.95 w_ref with T(w) the reference curve of induction_motor_preset_torque_speed_curves.csv
+// (28 points, linear between them: the integral differs from a cubic one's by 0.06 %).  The
+// peak current is the curve's locked-rotor current (50.885 A; the first row after switch-on).
+// Tolerances: 2 % on the time (series rows every 0.1 ms of a 25 ms start: 0.4 %; the curve's
+// interpolation 0.06 %; the staggered exchange every interval_steps: < 0.5 %); 1 % on the current.
+TEST(Transient, NoLoadDirectOnLineStartMatchesTheReferenceTorqueCurve) {
+  const augur::dem::testing::Csv par = augur::dem::testing::read_reference_csv("induction_motor_preset_parameters_modelica_buildings.csv");
+  const augur::dem::testing::Csv curve = augur::dem::testing::read_reference_csv("induction_motor_preset_torque_speed_curves.csv");
+  const std::string record = "IM_5HP_400V_50Hz";
+  std::size_t r = 0;
+  while (r < par.rows.size() && par.str(r, "record") != record) ++r;
+  ASSERT_LT(r, par.rows.size());
+  char circuit[512];
+  std::snprintf(circuit, sizeof circuit,
+                "machine.drive={type: induction, circuit: {poles: %g, frequency_Hz: %g, voltage_V: %g, Rs_ohm: %g, Rr_ohm: %g, "
+                "Lls_H: %.9g, Llr_H: %.9g, Lm_H: %g, rotor_inertia_kg_m2: %g}, starter: {type: direct, start_s: 0.01}}",
+                par.num(r, "poles"), par.num(r, "f_Hz"), par.num(r, "V_line_V"), par.num(r, "Rs_ohm"), par.num(r, "Rr_ohm"),
+                par.num(r, "Ls_H") - par.num(r, "Lm_H"), par.num(r, "Lr_H") - par.num(r, "Lm_H"), par.num(r, "Lm_H"),
+                par.num(r, "J_kg_m2"));
+  std::vector<double> w_ref, T_ref;  // rad/s at the motor, N m; ascending speed
+  double I_lr = 0;
+  for (std::size_t k = 0; k < curve.rows.size(); ++k) {
+    if (curve.str(k, "record") != record) continue;
+    w_ref.push_back(curve.num(k, "speed_rpm") * std::numbers::pi / 30);
+    T_ref.push_back(curve.num(k, "torque_equiv_circuit_Nm"));
+    if (curve.num(k, "slip") == 1.0) I_lr = curve.num(k, "stator_current_A");
+  }
+  std::vector<std::size_t> order(w_ref.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return w_ref[a] < w_ref[b]; });
+  auto torque = [&](double w) {  // linear between the curve's points
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      const double w0 = w_ref[order[k - 1]], w1 = w_ref[order[k]];
+      if (w <= w1) return T_ref[order[k - 1]] + (T_ref[order[k]] - T_ref[order[k - 1]]) * (w - w0) / (w1 - w0);
+    }
+    return 0.0;
+  };
+  ASSERT_EQ(order.size(), 28u);
+
   const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_startup_dol.yaml";
   const augur::app::Scenario sc = augur::app::load_scenario(
-      file, {"time.end_s=0.1", "fill[0].mass_kg=0.0015", "inlets[0].start_s=10", "machine.drive.start_s=0.01",
+      file, {"time.end_s=0.08", "fill[0].mass_kg=0.0015", "inlets[0].start_s=10", circuit,
              "machine.shaft.bearing.enabled=false", "machine.gearbox.efficiency=1",
              "machine.coupling={type: rigid, interval_steps: 2}",
-             "output.series_interval_s=0.0002", "output.snapshot_interval_s=0"});
+             "output.series_interval_s=0.0001", "output.snapshot_interval_s=0"});
   const fs::path dir = fs::temp_directory_path() / ("augur_test_transient_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   augur::app::RunOptions opt;
@@ -123,26 +163,21 @@ TEST(Transient, NoLoadDirectOnLineStartMatchesTheTorqueIntegral) {
   const augur::io::SeriesTable series = augur::io::read_series_csv(dir / "series.csv");
   TransientInputs in;
   in.t_start_s = 0.01;
-  in.window_start_s = 0.05;
+  in.window_start_s = 0.06;
   const TransientMetrics m = transient_metrics(series, in);
 
   const auto& ms = *sc.machine;
-  const auto& motor = std::get<augur::machine::InductionDrive>(ms.motor.motor).motor;
   const double N = ms.train.gear.ratio, J = ms.train.rotor_inertia_kg_m2 + ms.train.screw_inertia_kg_m2 / (N * N);
-  const auto supply = augur::machine::rated_supply(motor);
+  EXPECT_NEAR(ms.train.rotor_inertia_kg_m2, par.num(r, "J_kg_m2"), 1e-12) << "the circuit's inertia is the rotor's";
   const double w_end = 0.95 * m.reference_speed_rpm * N * std::numbers::pi / 30;
   double t = 0;
   const int n = 20000;
-  for (int k = 0; k < n; ++k) {  // midpoint rule
-    const double w = (k + 0.5) * w_end / n;
-    t += J * (w_end / n) / augur::machine::induction_operating_point(motor, supply, w).torque_Nm;
-  }
-  const double I_lr = augur::machine::induction_at_slip(motor, supply, 1.0).current_A;
-  std::printf("no-load DOL: time to 95 %% speed %.5g s (analytic %.5g s), current peak %.5g A (locked rotor %.5g A)\n",
-              m.time_to_95pct_speed_s, t, m.peak_current_A, I_lr);
+  for (int k = 0; k < n; ++k) t += J * (w_end / n) / torque((k + 0.5) * w_end / n);  // midpoint rule
+  std::printf("no-load DOL, %s: time to 95 %% speed %.5g s (the reference curve's %.5g s, %+.2f %%), current peak %.5g A "
+              "(locked rotor %.5g A)\n",
+              record.c_str(), m.time_to_95pct_speed_s, t, 100 * (m.time_to_95pct_speed_s / t - 1), m.peak_current_A, I_lr);
   EXPECT_NEAR(m.time_to_95pct_speed_s, t, 0.02 * t);
   EXPECT_NEAR(m.peak_current_A, I_lr, 0.01 * I_lr);
-  EXPECT_LE(m.peak_current_A, I_lr * (1 + 1e-9));
   // the reference is the no-load speed: synchronous less the slip of the one grain's drag
   EXPECT_NEAR(m.reference_speed_rpm * N, 1500, 0.01 * 1500);
   fs::remove_all(dir);
