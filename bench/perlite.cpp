@@ -77,7 +77,10 @@ const char* kHelp =
     "  --liggghts PATH    the LIGGGHTS binary (liggghts)\n"
     "  --keep DIR         keep Augur's runs and LIGGGHTS's input, data, meshes and log in DIR\n"
     "  --out FILE.md      also write the tables as Markdown\n"
-    "  --help             this text\n";
+    "  --help             this text\n"
+    "\n"
+    "exit status: 0 done (with --repeat, the state hash the same in every round); 3 the hashes DIFFER\n"
+    "between rounds; 1 a run failed; 2 bad options.\n";
 
 int parse(const std::vector<std::string>& args, Options& o) {
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -569,7 +572,7 @@ int perlite_command(const std::vector<std::string>& args) {
       return 1;
     }
   }
-  return 0;
+  return o.repeat > 1 && !same ? 3 : 0;  // the rounds' hashes differ: exit 3 (kHelp)
 }
 
 }  // namespace augur::bench

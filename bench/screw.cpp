@@ -69,7 +69,11 @@ const char* kHelp =
     "                       coupled to its drive train and with the same wall prescribed (motion: rotate)\n"
     "  --coupling-end S     simulated time of the coupling runs (0.6 s)\n"
     "  --out FILE.md        also write the tables as Markdown\n"
-    "  --help               this text\n";
+    "  --help               this text\n"
+    "\n"
+    "exit status: 0 every goal met (the conveyed material within 5 %, the drive torque within 3 % of\n"
+    "LIGGGHTS's, the state hash the same in every round); 3 the runs completed but a goal is missed\n"
+    "(the line saying DIFFERS names it); 1 a run failed; 2 bad options.\n";
 
 // returns 0 ok, 2 bad, -1 help
 int parse(const std::vector<std::string>& args, Options& o) {
@@ -356,17 +360,20 @@ int screw_command(const std::vector<std::string>& args) {
         " | " + fmt("%+.1f %%", 100 * (a.torque_Nm - l.torque_Nm) / l.torque_Nm) + " | " +
         fmt("%+.1f %%", 100 * (a.xcm_shift_m - l.xcm_shift_m) / l.xcm_shift_m) + " |\n");
   }
+  bool missed = false;  // a goal or the rounds' reproducibility missed: exit 3 (kHelp)
   if (!o.skip_liggghts) {
     // goals: the conveyed material is set by the flights' kinematics (5 %); the torque,
     // friction at the flights and the shaft, with the physics matched (coulomb_limit
     // total, LIGGGHTS's): 3 % (issue 10 item 3; docs/validation/contact_models.md)
     const double dx = std::fabs(a.xcm_shift_m - l.xcm_shift_m) / std::fabs(l.xcm_shift_m);
     const double dt = std::fabs(a.torque_Nm - l.torque_Nm) / std::fabs(l.torque_Nm);
+    missed = missed || !(dx <= 0.05) || !(dt <= 0.03);  // a NaN (no samples) misses too
     out("\nconveyed material " + std::string(dx <= 0.05 ? "agrees within" : "DIFFERS by more than") + " 5 %: " +
         fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.03 ? "agrees within" : "DIFFERS by more than") + " 3 %: " +
         fmt("%.1f %%", 100 * dt) + " (coulomb_limit " + dem::coulomb_limit_name(c.coulomb_limit) + "); LIGGGHTS " +
         std::to_string(l.list_builds) + " list builds\n");
   }
+  missed = missed || (o.repeat > 1 && !same);
   out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, energy tally " +
       (c.energy_tally ? "on" : "off") + ", state hash " +
       hex_hash(a.hash) + (o.repeat > 1 ? (same ? " (identical in every round)" : " (DIFFERS between rounds)") : "") + "\n");
@@ -382,7 +389,7 @@ int screw_command(const std::vector<std::string>& args) {
       return 1;
     }
   }
-  return 0;
+  return missed ? 3 : 0;
 }
 
 }  // namespace augur::bench

@@ -72,7 +72,11 @@ const char* kHelp =
     "  --lmp PATH          the LAMMPS binary (lmp)\n"
     "  --keep DIR          write the LAMMPS input, data, log and dump into DIR and keep them\n"
     "  --out FILE.md       also write the tables as Markdown\n"
-    "  --help              this text\n";
+    "  --help              this text\n"
+    "\n"
+    "exit status: 0 every goal met (the solid fractions within 1 % of LAMMPS's, the state hashes the same\n"
+    "in every round); 3 the runs completed but a goal is missed (the line saying DIFFER names it); 1 a run\n"
+    "failed; 2 bad options.\n";
 
 // returns 0 ok, 2 bad, -1 help
 int parse(const std::vector<std::string>& args, Options& o) {
@@ -548,6 +552,7 @@ int settle_command(const std::vector<std::string>& args) {
         fmt("%.2f x", a1.dilute_cpu_rate() / lm.t.dilute_cpu_rate()) + " | " +
         fmt("%.2f x", a1.dense_cpu_rate() / lm.t.dense_cpu_rate()) + " |\n");
   }
+  bool missed = o.repeat > 1 && (!same1 || (o.threads > 1 && !same2));  // exit 3 (kHelp)
   {
     char hash[32];
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(a1.hash));
@@ -557,6 +562,7 @@ int settle_command(const std::vector<std::string>& args) {
   }
   if (!o.skip_lammps) {
     const double dphi = std::fabs(a1.solid_fraction - lm.t.solid_fraction) / lm.t.solid_fraction;
+    missed = missed || !(dphi <= 0.01);  // a NaN misses too
     out("solid fractions " + std::string(dphi <= 0.01 ? "agree" : "DIFFER") + " within 1 %: " +
         fmt("%.2f %%", 100 * dphi) + "\n");
   }
@@ -610,7 +616,7 @@ int settle_command(const std::vector<std::string>& args) {
       return 1;
     }
   }
-  return 0;
+  return missed ? 3 : 0;
 }
 
 }  // namespace augur::bench

@@ -60,7 +60,10 @@ const char* kHelp =
     "  --busy B          busy processes of the loaded runs (1; 0 skips them)\n"
     "  --repeat R        alternating rounds per condition; the fastest counts (2)\n"
     "  --out FILE.md     also write the tables as Markdown\n"
-    "  --help            this text\n";
+    "  --help            this text\n"
+    "\n"
+    "exit status: 0 more threads are not slower and the hashes agree; 3 the runs completed but one of\n"
+    "those is missed (the verdict says which); 1 a run failed; 2 bad options.\n";
 
 int parse(const std::vector<std::string>& args, Options& o) {
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -262,13 +265,13 @@ int threads_command(const std::vector<std::string>& args) {
   for (const Row& r : rows) {
     const double ratio = r.many.wall_s / r.one.wall_s;
     const bool ok = ratio <= 1.0;
-    if (!ok) rc = 1;
+    if (!ok || !r.one.same_hash || !r.many.same_hash) rc = 3;
     out("| " + r.condition + " | " + std::to_string(r.free) + " | " + fmt("%.2f", ratio) + " | " +
         (ok ? "not slower" : "SLOWER with more threads") + " |\n");
   }
   if (rows.size() == 2) {
     const bool same = rows[0].many.hash == rows[1].many.hash && rows[0].one.hash == rows[1].one.hash;
-    if (!same) rc = 1;
+    if (!same) rc = 3;
     out(std::string("\nstate hashes ") + (same ? "the same" : "DIFFER") + " with and without the busy processes (" +
         std::to_string(o.threads) + " threads: " + rows[0].many.hash + " / " + rows[1].many.hash + ")\n");
   }

@@ -12,6 +12,7 @@
 //  * With LIGGGHTS installed: the command runs end to end on a small case.
 //  * The coupling overhead runs the conveyor scenario coupled and prescribed.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -139,10 +140,23 @@ TEST(SurfaceTravel, BoundsEveryVertexAndIsTightAboutTheAxis) {
   }
 }
 
-TEST(BenchScrew, CommandRunsAgainstLiggghts) {
+// The command against LIGGGHTS on a short case, twice (--repeat 2): its exit status is its
+// verdict, 0 when every goal line agrees and the rounds' hashes are the same, 3 when a line
+// says DIFFERS.  At 40 steps LIGGGHTS's log has no torque or travel sample yet, so its figures
+// are NaN, and a NaN must miss the goal (it passed it before: NaN > 0.05 is false).
+TEST(BenchScrew, CommandRunsAgainstLiggghtsAndItsExitStatusIsItsVerdict) {
   if (!bench::program_available("liggghts")) GTEST_SKIP() << "liggghts not installed";
-  const int rc = bench::screw_command({"--count", "300", "--settle-steps", "300", "--steps", "40"});
-  EXPECT_EQ(rc, 0);
+  const auto md = std::filesystem::temp_directory_path() / ("augur_bench_screw_" + std::to_string(::getpid()) + ".md");
+  const int rc = bench::screw_command({"--count", "300", "--settle-steps", "300", "--steps", "40", "--repeat", "2", "--out",
+                                       md.string()});
+  std::ifstream f(md);
+  std::stringstream text;
+  text << f.rdbuf();
+  std::filesystem::remove(md);
+  ASSERT_NE(text.str().find("conveyed material"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("(identical in every round)"), std::string::npos) << "deterministic: " << text.str();
+  const bool differs = text.str().find("DIFFERS") != std::string::npos;
+  EXPECT_EQ(rc, differs ? 3 : 0) << text.str();
 }
 
 TEST(BenchScrew, CouplingOverheadOfTheConveyor) {
