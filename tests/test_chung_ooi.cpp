@@ -270,14 +270,18 @@ TEST(ChungOoi, Test5_ObliqueImpactVaryingTangentialVelocity) {
       EXPECT_NEAR(o.psi2, gross.num(row, "Vprime_st_over_mu_Vprime_cn"), 0.07 + 5 * o.delta_ratio) << material << " " << psi1;
     }
     // The digitised DEM spin curve.  For Psi1 >= 6 (sliding for most of the
-    // contact, spin near -5): +/-3 % of full scale (0.15).  Below, the curve of
-    // the paper (and the PySPH digitisation of Psi2) shows a strong reversal
-    // (spin ~ -1.25 Psi1) that our Hertz-Mindlin no-slip spring does not
-    // produce, although the same law matches the paper's test 4 DEM curves at
-    // the same Psi1 (test 4 at 5 deg is Psi1 = 0.95, spin/Psi1 = 0.13 in the
-    // paper's own figure): the two digitised figures disagree with each other
-    // there, so below Psi1 = 6 only the trend is checked: |spin| grows
-    // monotonically with Psi1 and never exceeds the gross-sliding value 5.
+    // contact, spin near -5): +/-3 % of full scale (0.15).  Below, known failure,
+    // recorded (docs/validation/contact_models.md, "Chung & Ooi test 5 below Psi1 = 6"):
+    // the paper's curve rises as ~1.25 Psi1 (Kratos's digitisation; PySPH's of the
+    // recoil angle Psi2 agrees with it through Psi2 = Psi1 - 1.4 spin: -3.90 and -3.895
+    // at Psi1 = 3), Augur's as ~0.96 Psi1 at Psi1 = 3 (-2.87).  A one-sphere model
+    // outside Augur (docs/validation/chung_ooi_test5_model.py) gives Augur's figures to
+    // 3 digits with the Hertz-Mindlin total spring, about the same with an incremental
+    // one, and the paper's (1.23, 2.62, 3.77 at Psi1 = 1, 2, 3) with the tangential
+    // stiffness halved: the reference's codes have a tangential-to-normal stiffness
+    // ratio about half of Mindlin's 2 (1 - nu) / (2 - nu).  So below Psi1 = 6 only the
+    // trend is checked: |spin| grows monotonically with Psi1 and never exceeds the
+    // gross-sliding value 5.
     const std::string series = material == "steel" ? "Steel" : "Polyethylene";
     double last = 0;
     for (std::size_t row = 0; row < dig.rows.size(); ++row) {
