@@ -94,18 +94,43 @@ TEST(BenchScrew, LiggghtsInputIsComplete) {
   EXPECT_EQ(in.find("velocity create"), std::string::npos);  // not in LIGGGHTS 3.8
 }
 
-TEST(BenchScrew, AugurSideTurnsTheScrew) {
-  const bench::ScrewCase c = small_case();
+// The Augur side of the bench turns the screw in a settled bed and conveys it: 2000 spheres
+// settled 0.1 s, then 0.2 s (1/5 of a turn) at 60 rpm about -x.  The bed resists the turning
+// (its mean torque on the screw about the rotation axis is negative), and its centre of mass
+// moves towards +x, the conveying direction of the flights, by less than the flights' own
+// axial travel p n t = 12 mm (no material outruns the pitch); a reversed hand, a wall
+// velocity of the wrong sign or a mesh that drags material faster than its kinematics
+// would fail one of these.  Nothing is lost from the closed box.
+TEST(BenchScrew, AugurSideTurnsTheScrewAndConveysTheBed) {
+  bench::ScrewCase c = small_case();
+  c.count = 2000;
+  c.settle_steps = 5000;
+  c.steps = 10000;
   const bench::ScrewStart s = bench::settle_screw_bed(c);
   dem::Simulation sim(bench::screw_model(c, true), c.seed);
   for (std::size_t i = 0; i < s.x.size(); ++i) sim.add_particle(0, 0.5 * c.diameter_m, s.x[i], s.v[i], s.w[i]);
-  sim.run(c.steps);
   const std::size_t w = sim.model().walls.size() - 1;
-  EXPECT_EQ(sim.model().walls[w].name, "screw");
+  ASSERT_EQ(sim.model().walls[w].name, "screw");
+  auto xcm = [&] {
+    double sx = 0;
+    for (std::size_t i = 0; i < sim.state().particles.size(); ++i) sx += sim.state().particles.x[i].x;
+    return sx / static_cast<double>(sim.state().particles.size());
+  };
+  const double x0 = xcm();
+  double torque = 0;
+  for (std::int64_t k = 0; k < c.steps; ++k) {
+    sim.step();
+    if (k >= c.steps / 2) torque += dot(sim.report().wall_loads[w].torque_Nm, c.rotation_axis());
+  }
+  torque /= static_cast<double>(c.steps - c.steps / 2);
+  const double moved = xcm() - x0, bound = c.pitch_m * c.rpm / 60 * static_cast<double>(c.steps) * c.dt_s;
+  std::printf("bench screw, Augur side: torque about the rotation axis %.4g N m, centre of mass moved %.3f mm (bound %.1f mm)\n",
+              torque, moved * 1e3, bound * 1e3);
   EXPECT_EQ(static_cast<std::int64_t>(sim.state().particles.size()), c.count);
   EXPECT_EQ(sim.state().ledger.lost, 0);
-  EXPECT_NEAR(sim.state().walls[w].angle_rad, c.omega_rad_s() * static_cast<double>(c.steps) * c.dt_s, 1e-12);
-  EXPECT_TRUE(std::isfinite(sim.report().wall_loads[w].torque_Nm.x));
+  EXPECT_LT(torque, 0) << "the bed resists the screw";
+  EXPECT_GT(moved, 0.1 * bound) << "the bed moves the way the flights convey (measured 0.30 of the bound)";
+  EXPECT_LT(moved, bound) << "no faster than the flights' axial travel";
 }
 
 TEST(SurfaceTravel, BoundsEveryVertexAndIsTightAboutTheAxis) {
