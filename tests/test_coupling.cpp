@@ -325,6 +325,66 @@ TEST(ShaftTrain, TorsionalModeMatchesTheTwoInertiaFormula) {
   EXPECT_NEAR(d1.peak_ratio / ratio_ref, 1.0, 0.01);
 }
 
+// The staggered exchange converges as its interval K shrinks: a light drum (J_s = 1e-4 kg m^2,
+// radius 0.1 m, axis y) with one sphere (R = 10 mm, 10.5 g: m R_d^2 = 1e-4, as heavy as the
+// drum) at its bottom, driven by a constant 0.01 N m through a compliant coupling
+// (k = 12.5 N m/rad, damping ratio 0.2, rotor 1e-4 kg m^2: omega_c = 500 rad/s) from rest;
+// dt = 2e-5 s, so omega_c K dt = 0.01 K.  The sphere slides, is carried up and rolls: a
+// smooth, non-chaotic load.  The exchange holds the wall speed over the interval, a lag of
+// (K - 1) dt steps behind Bullet's: the drum's angle after 0.307 s (a whole number of
+// intervals for every K) differs from K = 1's in proportion to K - 1 (measured +1.49e-4,
+// +4.49e-4, +1.05e-3 rad at K = 2, 4, 8: 1 : 3.01 : 7.04; checked within 10 %), and at K = 10
+// (omega_c K dt = 0.1, half the loader's bound) by less than 1e-3 of the angle turned.
+// Beyond K = 8 the difference grows more slowly (1.25e-3 at 16, 1.71e-3 at 32): measured,
+// not explained; the loader's bound (omega_c K dt <= 0.2) stops at K = 20 here.
+TEST(ShaftCoupling, TheExchangeConvergesWithItsInterval) {
+  const double Rd = 0.1, R = 0.01, dt = 2e-5, T_m = 0.01;
+  auto run = [&](int K) {
+    dem::Model m;
+    dem::Interaction in;
+    in.friction = 0.5;
+    in.restitution = 0.5;
+    m.materials.add({"glass", 1e8, 0.3, 2500}, in);
+    m.materials.add({"rigid", 1e30, 0.3, 7800}, in);
+    m.materials.set_all_interactions(in);
+    m.gravity_m_s2 = {0, 0, -9.81};
+    m.dt_s = dt;
+    m.max_radius_m = R;
+    m.domain.lo = {-0.15, -0.05, -0.15};
+    m.domain.hi = {0.15, 0.05, 0.15};
+    dem::Wall drum = dem::Wall::cylinder("drum", {0, 0, 0}, {0, 1, 0}, Rd, true, 1);
+    drum.motion.kind = dem::WallMotion::Kind::external;
+    m.walls.push_back(drum);
+    dem::Simulation sim(m, 1);
+    sim.add_particle(0, R, {0, 0, -(Rd - R)});
+    machine::ShaftTrainParams tp;
+    tp.rotor_inertia_kg_m2 = 1e-4;
+    tp.screw_inertia_kg_m2 = 1e-4;
+    tp.gear.ratio = 1;
+    tp.gear.losses_on = false;
+    tp.coupling = {true, 12.5, 0.01};  // damping ratio 0.2
+    machine::ShaftTrain train(tp);
+    coupling::ShaftCouplingParams cp;
+    cp.wall = 0;
+    cp.axis_point_m = {0, 0, 0};
+    cp.axis = {0, 1, 0};
+    cp.interval_steps = K;
+    coupling::ShaftCoupling c(sim, train, cp, {[&](double, double, double) { return T_m; }, {}});
+    c.begin();
+    for (int k = 0; k < 15360; ++k) c.step();  // 0.307 s: a whole number of intervals for every K
+    return train.screw_angle_rad();
+  };
+  const double a1 = run(1), e2 = run(2) - a1, e4 = run(4) - a1, e8 = run(8) - a1, e10 = run(10) - a1;
+  std::printf("exchange interval: drum angle %.6f rad at K = 1; difference at K = 2, 4, 8: %+.3e, %+.3e, %+.3e "
+              "(1 : %.2f : %.2f; K - 1 gives 1 : 3 : 7); K = 10: %+.3e (%.2e of the angle)\n",
+              a1, e2, e4, e8, e4 / e2, e8 / e2, e10, std::fabs(e10 / a1));
+  EXPECT_GT(std::fabs(a1), 0.5) << "the drum turns";
+  EXPECT_NE(e2, 0.0);
+  EXPECT_NEAR(e4 / e2, 3.0, 0.3) << "first order in the lag (K - 1) dt";
+  EXPECT_NEAR(e8 / e2, 7.0, 0.7);
+  EXPECT_LT(std::fabs(e10), 1e-3 * std::fabs(a1));
+}
+
 // Rigid coupling with a torque limiter: a blocked screw.  The slip clutch passes
 // at most its limit and slips; the shear pin breaks once; the energy balance
 // closes with the slip loss.  The ideal speed source drives a rigid train onto
