@@ -32,7 +32,7 @@ ContactKernels find_contact_kernels(const ContactModelSpec& spec, isa::Path path
 std::string composition_problem(const ContactModelSpec& spec);
 
 // The composition and its run-time choices, for logs and summaries:
-// "hertz / restitution / mindlin / none / none, coulomb_limit total"
+// "hertz / restitution / mindlin / none / none, coulomb_limit elastic"
 std::string describe(const ContactModelSpec& spec);
 
 // Names accepted for each piece, in registration order.

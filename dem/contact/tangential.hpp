@@ -23,8 +23,9 @@ namespace augur::dem {
 //            its energy (mu F_n)^2 / (2 S_t) has no bound: the forces are the peer codes', but
 //            the energy tally's terms (the spring's change, spring_drop) become large
 //            differences and the balance is not exact (an oblique impact's residual reached
-//            400 x its energy at one step; docs/validation/contact_models.md).  F_load is the cohesion piece's load (cohesion.hpp): the normal law's
-//            elastic force without cohesion, with sjkr too (its attraction is not in the limit:
+//            400 x its energy at one step; docs/validation/contact_models.md).  F_load is the
+//            cohesion piece's load (cohesion.hpp): the normal law's elastic force without
+//            cohesion, with sjkr too (its attraction is not in the limit:
 //            LIGGGHTS's tangential_reduce off), and F_JKR + 2 F_pull-off with jkr (Thornton &
 //            Yin; LAMMPS's JKR takes fabs(Fne + 2 F_pulloff), the elastic force with no dashpot:
 //            with jkr, `elastic` is LAMMPS's limit)
@@ -32,8 +33,8 @@ namespace augur::dem {
 //            at first touch and negative (tension) before separation, but its impulse over a
 //            contact is zero (c_n depends on the overlap only), so a sliding contact transmits
 //            exactly mu times the normal impulse m*(1 + e) v_n, the rigid-body result (Chung &
-//            Ooi tests 4-6, 8); the default.  With `total` the friction impulse is mu int |F_n| dt instead,
-//            larger by the dashpot's share: O(1 - e) for an impact
+//            Ooi tests 4-6, 8); the default.  With `total` the friction impulse is
+//            mu int |F_n| dt instead, larger by the dashpot's share: O(1 - e) for an impact
 // (a select, not a branch: the force loop vectorises with either).
 // The spring, not spring + dashpot, is reset to the limit: resetting
 // xi = -(F_t + c_t v_t)/S_t (LAMMPS form) stores a reversed spring whenever
