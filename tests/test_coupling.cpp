@@ -330,13 +330,17 @@ TEST(ShaftTrain, TorsionalModeMatchesTheTwoInertiaFormula) {
 // drum) at its bottom, driven by a constant 0.01 N m through a compliant coupling
 // (k = 12.5 N m/rad, damping ratio 0.2, rotor 1e-4 kg m^2: omega_c = 500 rad/s) from rest;
 // dt = 2e-5 s, so omega_c K dt = 0.01 K.  The sphere slides, is carried up and rolls: a
-// smooth, non-chaotic load.  The exchange holds the wall speed over the interval, a lag of
-// (K - 1) dt steps behind Bullet's: the drum's angle after 0.307 s (a whole number of
-// intervals for every K) differs from K = 1's in proportion to K - 1 (measured +1.49e-4,
-// +4.49e-4, +1.05e-3 rad at K = 2, 4, 8: 1 : 3.01 : 7.04; checked within 10 %), and at K = 10
-// (omega_c K dt = 0.1, half the loader's bound) by less than 1e-3 of the angle turned.
-// Beyond K = 8 the difference grows more slowly (1.25e-3 at 16, 1.71e-3 at 32): measured,
-// not explained; the loader's bound (omega_c K dt <= 0.2) stops at K = 20 here.
+// smooth, non-chaotic load.  Within an interval the wall turns at the speed Bullet gave at its
+// start, and Bullet then advances the train K dt in one step while K dt is below its own bound
+// (ShaftTrain::max_step_s = 0.1 / omega_c = 10 DEM steps here): the drum's angle after 0.307 s
+// (a whole number of intervals for every K) differs from K = 1's in proportion to K - 1
+// (measured +1.49e-4, +4.49e-4, +1.05e-3 rad at K = 2, 4, 8: 1 : 3.01 : 7.04; checked within
+// 10 %), and at K = 10 (omega_c K dt = 0.1, half the loader's bound) by less than 1e-3 of the
+// angle turned.  A scan of K = 2..32 at three run lengths shows what the difference is: it
+// grows linearly with the time run (a drift, not a transient), as (K - 1) up to K = 10, and
+// its rate per (K - 1) halves at K = 12, where Bullet starts to sub-step (two steps of 6 dt):
+// the first-order error of the train's own semi-implicit step h = K dt (a T h / 2 under an
+// acceleration a), which the interval sets, dominates the lag of the held wall speed.
 TEST(ShaftCoupling, TheExchangeConvergesWithItsInterval) {
   const double Rd = 0.1, R = 0.01, dt = 2e-5, T_m = 0.01;
   auto run = [&](int K) {
