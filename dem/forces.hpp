@@ -41,7 +41,7 @@ struct WallBatch {
   double owx[kSize], owy[kSize], owz[kSize];      // the particle's own spin (with rolling resistance only)
   double m[kSize], inv_m[kSize], r[kSize], arm[kSize];
   double cx[kSize], cy[kSize], cz[kSize];        // centre (image): the torque about the wall's moment point
-  Vec3 xi[kSize], m_roll[kSize];                 // history, copied in and out
+  Vec3 xi[kSize], m_roll[2 * kSize];             // history, copied in and out (m_roll: kRollingSlots per contact)
   double coh[kSize];                             // the cohesion piece's history (kCohesionHistory <= 1)
   double fx[kSize], fy[kSize], fz[kSize], tx[kSize], ty[kSize], tz[kSize];  // force on the particle, torque about its centre
   double rx[kSize], ry[kSize], rz[kSize];        // the part of that torque the wall feels back (with rolling resistance only)
@@ -83,7 +83,7 @@ void evaluate_walls(WallBatch& __restrict bt, double dt) {
     }
     ContactHistory h;
     if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
-    if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
+    if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[Law::kRollingSlots * c];
     if constexpr (Law::kCohesionHistory > 0) h.cohesion = &bt.coh[c];
     const ContactForce cf = Law::eval(*bt.pc[c], k, dt, h);
     const Vec3 tf = bt.arm[c] * cross(cf.f_t, k.n);  // friction's torque about the centre
@@ -152,7 +152,8 @@ void flush_walls(WallBatch& bt, double dt, State& st, const Workspace& ws, Works
     ++th.wall_contacts;
     th.max_overlap_ratio = std::max(th.max_overlap_ratio, bt.delta[c] / bt.r[c]);
     if constexpr (Law::kTangentialHistory) L.xi[bt.entry[c]] = bt.xi[c];
-    if constexpr (Law::kRollingHistory) L.m_roll[bt.entry[c]] = bt.m_roll[c];
+    if constexpr (Law::kRollingHistory)
+      for (int q = 0; q < Law::kRollingSlots; ++q) L.m_roll[Law::kRollingSlots * bt.entry[c] + q] = bt.m_roll[Law::kRollingSlots * c + q];
     if constexpr (Law::kCohesionHistory > 0) L.cohesion[bt.entry[c]] = bt.coh[c];
   }
   bt.n = 0;
@@ -185,13 +186,17 @@ inline void wall_contact(const Model& model, State& st, const Workspace& ws, Wor
   bt.m[q] = P.mass[i], bt.inv_m[q] = P.inv_mass[i], bt.r[q] = R, bt.arm[q] = arm;
   bt.cx[q] = c.x, bt.cy[q] = c.y, bt.cz[q] = c.z;
   if constexpr (Law::kTangentialHistory) bt.xi[q] = L.xi[entry];
-  if constexpr (Law::kRollingHistory) bt.m_roll[q] = L.m_roll[entry];
+  if constexpr (Law::kRollingHistory)
+    for (int s = 0; s < Law::kRollingSlots; ++s) bt.m_roll[Law::kRollingSlots * q + s] = L.m_roll[Law::kRollingSlots * entry + s];
   if constexpr (Law::kCohesionHistory > 0) bt.coh[q] = L.cohesion[entry];
 }
 
+// rolling history moments per wall entry (Rolling::kHistorySlots)
+inline std::size_t rolling_slots(const WallList& L) { return L.m_roll.empty() ? 0 : L.m_roll.size() / L.wall.size(); }
+
 inline void clear_history(WallList& L, std::size_t e) {
   if (!L.xi.empty()) L.xi[e] = {};
-  if (!L.m_roll.empty()) L.m_roll[e] = {};
+  for (std::size_t nr = rolling_slots(L), s = 0; s < nr; ++s) L.m_roll[nr * e + s] = {};
   if (!L.cohesion.empty()) L.cohesion[e] = 0;
 }
 
@@ -205,7 +210,10 @@ inline void carry_patch_history(WallList& L, std::size_t k0, std::size_t k1, con
     for (std::size_t q = k0; q < k1; ++q) {
       if (!L.active[q] || accepted[q - k0]) continue;
       if (!L.xi.empty()) { L.xi[k] = L.xi[q]; L.xi[q] = {}; }
-      if (!L.m_roll.empty()) { L.m_roll[k] = L.m_roll[q]; L.m_roll[q] = {}; }
+      for (std::size_t nr = rolling_slots(L), s = 0; s < nr; ++s) {
+        L.m_roll[nr * k + s] = L.m_roll[nr * q + s];
+        L.m_roll[nr * q + s] = {};
+      }
       if (!L.cohesion.empty()) { L.cohesion[k] = L.cohesion[q]; L.cohesion[q] = 0; }
       L.active[q] = 0;
       break;
@@ -345,7 +353,7 @@ struct PairBatch {
   double ri[kSize], rj[kSize], mi[kSize], mj[kSize];
   double vx[kSize], vy[kSize], vz[kSize];        // v_i - v_j
   double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
-  Vec3 xi[kSize], m_roll[kSize];                 // history, copied in and out
+  Vec3 xi[kSize], m_roll[2 * kSize];             // history, copied in and out (m_roll: kRollingSlots per contact)
   double coh[kSize];                             // the cohesion piece's history (kCohesionHistory <= 1)
   // force on i, torques on i and j, overlap / min radius
   double fx[kSize], fy[kSize], fz[kSize], tix[kSize], tiy[kSize], tiz[kSize], tjx[kSize], tjy[kSize], tjz[kSize];
@@ -396,7 +404,7 @@ void evaluate_pairs(PairBatch& __restrict bt, const PairCoeffs& pc0, double dt) 
     }
     ContactHistory h;
     if constexpr (Law::kTangentialHistory) h.xi = &bt.xi[c];
-    if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[c];
+    if constexpr (Law::kRollingHistory) h.m_roll = &bt.m_roll[Law::kRollingSlots * c];
     if constexpr (Law::kCohesionHistory > 0) h.cohesion = &bt.coh[c];
     const PairCoeffs& pc = kSingleMaterial ? pc0 : *bt.pc[c];
     const ContactForce cf = Law::eval(pc, kin, dt, h);
@@ -500,7 +508,8 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
       batch.wix[c] = wi.x, batch.wiy[c] = wi.y, batch.wiz[c] = wi.z;
       batch.wjx[c] = wj.x, batch.wjy[c] = wj.y, batch.wjz[c] = wj.z;
       if constexpr (Law::kTangentialHistory) batch.xi[c] = hist_xi[batch.k[c]];
-      if constexpr (Law::kRollingHistory) batch.m_roll[c] = hist_roll[batch.k[c]];
+      if constexpr (Law::kRollingHistory)
+        for (int q = 0; q < Law::kRollingSlots; ++q) batch.m_roll[Law::kRollingSlots * c + q] = hist_roll[Law::kRollingSlots * batch.k[c] + q];
       if constexpr (Law::kCohesionHistory > 0) batch.coh[c] = hist_coh[batch.k[c]];
       if (!single_material) batch.pc[c] = &model.materials.pair(material[i], material[j]);
     }
@@ -533,7 +542,8 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
         sj.r += Vec3{batch.drjx[c], batch.drjy[c], batch.drjz[c]};
       }
       if constexpr (Law::kTangentialHistory) hist_xi[batch.k[c]] = batch.xi[c];
-      if constexpr (Law::kRollingHistory) hist_roll[batch.k[c]] = batch.m_roll[c];
+      if constexpr (Law::kRollingHistory)
+        for (int q = 0; q < Law::kRollingSlots; ++q) hist_roll[Law::kRollingSlots * batch.k[c] + q] = batch.m_roll[Law::kRollingSlots * c + q];
       if constexpr (Law::kCohesionHistory > 0) hist_coh[batch.k[c]] = batch.coh[c];
       max_overlap_ratio = std::max(max_overlap_ratio, batch.ratio[c]);
     }
@@ -563,7 +573,8 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   auto clear_apart = [&] {
     for (int c = 0; c < na; ++c) {
       if constexpr (Law::kTangentialHistory) hist_xi[batch.apart[c]] = {};
-      if constexpr (Law::kRollingHistory) hist_roll[batch.apart[c]] = {};
+      if constexpr (Law::kRollingHistory)
+        for (int q = 0; q < Law::kRollingSlots; ++q) hist_roll[Law::kRollingSlots * batch.apart[c] + q] = {};
       if constexpr (Law::kCohesionHistory > 0) hist_coh[batch.apart[c]] = 0;
     }
     na = 0;
@@ -747,7 +758,7 @@ double contact_energy(const Model& model, const State& st, const Workspace& ws) 
       if (r >= rsum && !(Law::kTension && L.cohesion[k] > 0.0)) continue;
       const PairCoeffs& pc = model.materials.pair(P.material[i], P.material[j]);
       u += Law::energy(pc, P.radius[i] * P.radius[j] / rsum, 1.0 / rsum, rsum - r, L.xi.empty() ? nullptr : &L.xi[k],
-                       L.m_roll.empty() ? nullptr : &L.m_roll[k]);
+                       L.m_roll.empty() ? nullptr : &L.m_roll[Law::kRollingSlots * k]);
     }
     const WallList& W = st.wall_contacts;
     for (std::int64_t k = W.offset[i]; k < W.offset[i + 1]; ++k) {
@@ -767,7 +778,7 @@ double contact_energy(const Model& model, const State& st, const Workspace& ws) 
       if (gap >= P.radius[i] && !(Law::kTension && W.cohesion[k] > 0.0)) continue;
       const PairCoeffs& pc = model.materials.pair(P.material[i], w.material);
       u += Law::energy(pc, P.radius[i], 0.0, P.radius[i] - gap, W.xi.empty() ? nullptr : &W.xi[k],
-                       W.m_roll.empty() ? nullptr : &W.m_roll[k]);
+                       W.m_roll.empty() ? nullptr : &W.m_roll[Law::kRollingSlots * k]);
     }
   }
   return u;

@@ -251,12 +251,13 @@ void Simulation::rebuild_lists() {
   }
   const std::size_t npairs = NL.j.size(), nwe = WL.wall.size();
   NL.xi.assign(tangential_history_ ? npairs : 0, Vec3{});
-  NL.m_roll.assign(rolling_history_ ? npairs : 0, Vec3{});
+  const std::size_t nr = static_cast<std::size_t>(rolling_history_);  // moments per contact
+  NL.m_roll.assign(nr * npairs, Vec3{});
   const std::size_t nc = static_cast<std::size_t>(cohesion_history_);
   NL.cohesion.assign(nc * npairs, 0.0);
   WL.active.assign(nwe, 0);
   WL.xi.assign(tangential_history_ ? nwe : 0, Vec3{});
-  WL.m_roll.assign(rolling_history_ ? nwe : 0, Vec3{});
+  WL.m_roll.assign(nr * nwe, Vec3{});
   WL.cohesion.assign(nc * nwe, 0.0);
 
   // 4. carry history over by the slots of the previous build
@@ -264,9 +265,9 @@ void Simulation::rebuild_lists() {
   const WallList& OW = ws_.old_walls;
   const bool have_old = !OL.offset.empty();
   // a history the old lists lack (a state saved under another contact law) starts at zero
-  const bool old_xi = OL.xi.size() == OL.j.size(), old_roll = OL.m_roll.size() == OL.j.size();
+  const bool old_xi = OL.xi.size() == OL.j.size(), old_roll = OL.m_roll.size() == nr * OL.j.size();
   const bool old_coh = OL.cohesion.size() == nc * OL.j.size();
-  const bool old_wxi = OW.xi.size() == OW.wall.size(), old_wroll = OW.m_roll.size() == OW.wall.size();
+  const bool old_wxi = OW.xi.size() == OW.wall.size(), old_wroll = OW.m_roll.size() == nr * OW.wall.size();
   const bool old_wcoh = OW.cohesion.size() == nc * OW.wall.size();
   auto carry = [&](int, int t, int) {
     const std::size_t a = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
@@ -286,7 +287,14 @@ void Simulation::rebuild_lists() {
           }
           if (ok < 0) continue;
           if (tangential_history_ && old_xi) NL.xi[k] = sign * OL.xi[ok];
-          if (rolling_history_ && old_roll) NL.m_roll[k] = sign * OL.m_roll[ok];
+          // one moment is i's on the pair (the other body's is its negative): it changes sign with
+          // the pair's order; two are i's and j's: they trade places
+          if (nr == 1 && old_roll) NL.m_roll[k] = sign * OL.m_roll[ok];
+          if (nr == 2 && old_roll) {
+            const std::size_t a0 = sign > 0 ? 0 : 1;
+            NL.m_roll[2 * k] = OL.m_roll[2 * ok + a0];
+            NL.m_roll[2 * k + 1] = OL.m_roll[2 * ok + 1 - a0];
+          }
           if (old_coh)
             for (std::size_t q = 0; q < nc; ++q) NL.cohesion[nc * static_cast<std::size_t>(k) + q] = OL.cohesion[nc * static_cast<std::size_t>(ok) + q];
         }
@@ -298,7 +306,8 @@ void Simulation::rebuild_lists() {
         if (q < OW.offset[oi + 1] && OW.wall[q] == WL.wall[k] && OW.feature[q] == WL.feature[k]) {
           WL.active[k] = OW.active[q];
           if (tangential_history_ && old_wxi) WL.xi[k] = OW.xi[q];
-          if (rolling_history_ && old_wroll) WL.m_roll[k] = OW.m_roll[q];
+          if (old_wroll)
+            for (std::size_t c = 0; c < nr; ++c) WL.m_roll[nr * static_cast<std::size_t>(k) + c] = OW.m_roll[nr * static_cast<std::size_t>(q) + c];
           if (old_wcoh)
             for (std::size_t c = 0; c < nc; ++c) WL.cohesion[nc * static_cast<std::size_t>(k) + c] = OW.cohesion[nc * static_cast<std::size_t>(q) + c];
         }

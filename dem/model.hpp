@@ -63,7 +63,7 @@ struct PairList {
   std::vector<std::int64_t> offset;  // row of particle i: [offset[i], offset[i+1]) (n+1)
   std::vector<std::uint32_t> j;      // partner index | image code << 27 (npairs)
   std::vector<Vec3> xi;              // tangential spring displacement (npairs, or empty)
-  std::vector<Vec3> m_roll;          // rolling spring moment (npairs, or empty)
+  std::vector<Vec3> m_roll;          // rolling history: EPSD's spring, the held moments (slots x npairs, or empty)
   std::vector<double> cohesion;      // the cohesion piece's history (npairs x its kHistorySize, or empty)
 };
 
@@ -74,7 +74,7 @@ struct WallList {
   std::vector<std::int32_t> feature;  // mesh triangle, or -1 (nentries)
   std::vector<std::uint8_t> active;   // touching at the end of the last step (nentries)
   std::vector<Vec3> xi;               // (nentries, or empty)
-  std::vector<Vec3> m_roll;           // (nentries, or empty)
+  std::vector<Vec3> m_roll;           // (slots x nentries, or empty)
   std::vector<double> cohesion;       // (nentries x the cohesion piece's kHistorySize, or empty)
 };
 

@@ -100,7 +100,8 @@ class Simulation {
   isa::Path isa_;
   ForceKernel forces_ = nullptr;
   EnergyKernel elastic_energy_ = nullptr;
-  bool tangential_history_ = false, rolling_history_ = false;
+  bool tangential_history_ = false;
+  int rolling_history_ = 0;  // rolling history moments per contact (0: none)
   int cohesion_history_ = 0;  // doubles per contact
   double (*contact_reach_)(const MaterialTable&, double) = nullptr;
   int threads_ = 1;

@@ -31,6 +31,7 @@
 #include "machine/state_numbers.hpp"
 
 namespace fs = std::filesystem;
+using augur::app::kCheckpointVersion;
 using augur::app::kCheckpointHeaderBytes;
 using augur::app::read_checkpoint;
 using augur::app::ScenarioError;
@@ -328,13 +329,13 @@ TEST(Checkpoint, DamagedForeignAndMisplacedFilesAreRefused) {
   expect("a scenario file", refusal(bad, fp), "is not an Augur checkpoint");
   spit(bad, std::string("\x89PNG\r\n\x1a\n", 8) + std::string(100, '\0'));
   expect("an image", refusal(bad, fp), "is not an Augur checkpoint");
-  for (const char v : {'3', '5'}) {
+  for (const char v : {static_cast<char>(kCheckpointVersion - 1), static_cast<char>(kCheckpointVersion + 1)}) {
     std::string other = bytes;
     other[7] = v;
     spit(bad, other);
     expect(std::string("version ") + v, refusal(bad, fp),
-           std::string("has format version ") + v + " (written by an " + (v == '3' ? "older" : "newer") +
-               " build); this build reads version 4");
+           std::string("has format version ") + v + " (written by an " + (v < kCheckpointVersion ? "older" : "newer") +
+               " build); this build reads version " + kCheckpointVersion);
   }
   spit(bad, bytes);
   expect("another scenario", refusal(bad, fp + 1), "was written by another scenario");

@@ -177,6 +177,41 @@ TEST(Rolling, ConstantTorqueHoldsOnSubcriticalIncline) {
     }
 }
 
+// A packing stands still: two spheres side by side across a sub-critical
+// incline (tan theta = 0.05, mu_r = 0.3) and a third in their groove, which
+// runs down the slope.  No normal force holds the top sphere along the groove:
+// the two contacts' friction does, and turns it, and for two equal spheres a
+// contact's friction turns both alike, so the rate term of the static branch
+// (which cancels only the relative rotation a contact's own friction gives)
+// leaves that torque to be balanced by a creep w ~ torque mob dt / g.
+// Without the held moment (kHoldStiffness = 0) the top sphere rolls down the
+// groove at a speed proportional to the step (the heap of
+// scenarios/lab/repose_heap.yaml crept at mm/s to cm/s and stood at 24-25 deg
+// against EPSD's 30); with it every speed falls below 1e-9 m/s at each step.
+// (edem_standard's rate term cancels each particle's own friction torque, so
+// this stack holds it either way; its held moments keep the heap still.)
+TEST(Rolling, ConstantTorqueStackHoldsOnSubcriticalIncline) {
+  for (const char* law : {"cdt", "edem_rvd", "edem_standard"})
+    for (const double dt : {2e-5, 1e-5}) {
+      Simulation s = make_sim(law, 0.3, std::atan(0.05), {}, {}, dt);
+      // the base spheres at their static overlap under 1.5 m g, the top one just above the groove
+      const double mass = sphere_mass(kRho, kR), E_star = s.model().materials.pair(0, 1).E_star;
+      const double d0 = std::pow(1.5 * mass * kG / (4.0 / 3.0 * E_star * std::sqrt(kR)), 2.0 / 3.0);
+      s.mutable_state().particles.x[0] = {0, -kR, kR - d0};
+      s.add_particle(0, kR, {0, kR, kR - d0}, {}, {});
+      s.add_particle(0, kR, {0, 0, kR - d0 + std::sqrt(3.0) * kR + 1e-5}, {}, {});
+      s.run(static_cast<std::int64_t>(0.5 / dt));  // settles (e = 0.5)
+      double vmax = 0;
+      const double x0 = s.state().particles.x[2].x;
+      s.run(static_cast<std::int64_t>(0.5 / dt));
+      for (int i = 0; i < 3; ++i) vmax = std::max(vmax, norm(s.state().particles.v[i]));
+      const double drift = (s.state().particles.x[2].x - x0) / 0.5;
+      std::printf("%s dt %.0e: stack max |v| %.2e m/s, top sphere's mean drift %.2e m/s\n", law, dt, vmax, drift);
+      EXPECT_LT(vmax, 1e-9) << law << " dt " << dt;
+      EXPECT_LT(std::fabs(drift), 1e-9) << law << " dt " << dt;
+    }
+}
+
 // Without rolling resistance the same sphere keeps rolling (guards against a
 // deceleration that is not from the rolling law): < 0.5 % of the cdt value at mu_r = 0.02.
 TEST(Rolling, NoRollingLawNoDeceleration) {

@@ -45,7 +45,7 @@ bool match(const ContactModelSpec& s, ContactKernels& out) {
     out.elastic_energy = &contact_energy<Law>;
     out.contact_reach = &detail::contact_reach<Law>;
     out.tangential_history = Law::kTangentialHistory;
-    out.rolling_history = Law::kRollingHistory;
+    out.rolling_history = Law::kRollingSlots;
     out.cohesion_history = Law::kCohesionHistory;
     return true;
   }

@@ -30,7 +30,7 @@ struct ContactKinematics {
 // Per-contact memory the engine stores between steps (one slot per contact).
 struct ContactHistory {
   Vec3* xi = nullptr;      // tangential spring displacement (m), in the current tangent plane
-  Vec3* m_roll = nullptr;  // rolling spring moment (N m), EPSD only
+  Vec3* m_roll = nullptr;  // rolling history (N m), Rolling::kHistorySlots moments: EPSD's spring, the held moments
   double* cohesion = nullptr;  // the cohesion piece's (its kHistorySize doubles), or none
 };
 

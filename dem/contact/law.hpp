@@ -25,6 +25,8 @@ struct ContactLaw {
   static_assert(Cohesion::template kComposesWith<Normal>);
   static constexpr bool kTangentialHistory = Tangential::kHasHistory;
   static constexpr bool kRollingHistory = Rolling::kHasHistory;
+  static constexpr int kRollingSlots = Rolling::kHistorySlots;  // history moments per contact
+  static_assert(kRollingSlots <= 2 && kRollingHistory == (kRollingSlots > 0));
   static constexpr int kCohesionHistory = Cohesion::kHistorySize;  // doubles per contact
   static_assert(kCohesionHistory <= 1, "the engine stores at most one double per contact for the cohesion piece");
   static constexpr bool kTension = Cohesion::kTension;  // contacts persist at negative overlap
@@ -82,7 +84,7 @@ struct ContactLaw {
     }
     if constexpr (kRollingHistory) {
       cf.d_r = Rolling::energy(c, cn.s_n_old, k.r_eff, h.m_roll);
-      *h.m_roll = {};
+      for (int q = 0; q < kRollingSlots; ++q) h.m_roll[q] = {};
     }
     return cf;
   }

@@ -19,7 +19,7 @@ struct ContactKernels {
   // how far beyond touching a contact may hold in tension, for particles up to r_max (m)
   double (*contact_reach)(const MaterialTable&, double r_max) = nullptr;
   bool tangential_history = false;
-  bool rolling_history = false;
+  int rolling_history = 0;  // moments per contact (Rolling::kHistorySlots)
   int cohesion_history = 0;  // doubles per contact
 };
 

@@ -34,6 +34,7 @@ struct RollingOut {
 struct NoRolling {
   static constexpr const char* kName = "none";
   static constexpr bool kHasHistory = false;
+  static constexpr int kHistorySlots = 0;  // history moments per contact
   static constexpr bool kNeedsSpin = false;
   static RollingOut moment(const PairCoeffs&, const ContactKinematics&, const Vec3&, double, double, double, Vec3*) {
     return {};
@@ -46,40 +47,81 @@ namespace rolling_detail {
 inline Vec3 tangential_part(const Vec3& w, const Vec3& n) { return w - dot(w, n) * n; }
 
 // A constant torque of magnitude M against the rotation w, with a static
-// branch: a torque that would reverse w within a step stops it instead.
+// branch: a torque that would reverse w within a step stops it instead, and
+// what holds a contact at rest is remembered.
 //   wdot_f  the rate of change of w this contact's friction force gives alone (rad/s^2)
 //   mob     dw/dt per N m of this torque (1/(kg m^2))
+//   T_h     the contact's held moment (history), turned into the tangent plane,
+//           T_h <- T_h - k_h w dt  (k_h = kHoldStiffness E* R*^3: a stiff rolling spring)
 // Static (what holds w at rest, if within M):
-//   T_s = -(wdot_f + g w / dt) / mob,   |T_s| <= M
-// cancels the contact's own friction torque and takes the fraction g of w
-// off per step: g = 1/8 keeps the sum over a particle's contacts below the
-// stability bound 2 for up to 16 contacts (g = 1 per contact would overshoot
-// and chatter).  Beyond M the dynamic branch T = -M w/|w| (w = 0: along T_s).
-// A sphere on an incline below the critical slope then holds still (w decays
-// to 0, the torque balancing its friction's exactly), where plain model A
-// chatters about rest and creeps at O(dt).
+//   T_s = T_h - (wdot_f + g w / dt) / mob,   |T_s| <= M
+// The second term cancels the contact's own friction torque and takes the
+// fraction g of w off per step (g = 1/8 keeps the sum over a particle's
+// contacts below the stability bound 2 for up to 16 contacts).  It alone holds
+// a sphere on an incline, whose friction is its only torque; in a heap each
+// sphere is turned by its other contacts' friction too, and a rate alone then
+// holds only at a creep w ~ (their torque) mob dt / g: the heap of
+// scenarios/lab/repose_heap.yaml crept at cm/s and stood 5 deg below EPSD's.
+// T_h integrates that creep into a moment that balances the other contacts'
+// torques, so a packing stands still.  Beyond M the dynamic branch
+// T = -M w/|w| (w = 0: along T_s), and T_h = T + wdot_f / mob, what with the
+// friction-cancelling term gives T, capped at M (the held moment at the cap, as
+// EPSD's spring: its energy vanishes with the load as the contact ends).  k_h's deflection at the cap, M / k_h ~ 13 mu_r (delta/R*)^1.5
+// rad, is a few mrad; its oscillation with the sphere's inertia is
+// omega dt < 0.1 per contact at a Rayleigh fraction 0.2.
+// Energy: T_h's part is stored, |T_h|^2 / (2 k_h) (hold_energy); the rest is
+// dissipated, -(T - T_h).w dt while static, and -T.w dt minus the stored
+// energy's change when the cap is reached.
 inline constexpr double kStaticGain = 0.125;
-inline Vec3 limited_torque(const Vec3& w, const Vec3& wdot_f, double mob, double M, double dt) {
+inline constexpr double kHoldStiffness = 0.1;  // k_h / (E* R*^3)
+
+inline double hold_stiffness(const PairCoeffs& c, double r_eff) { return kHoldStiffness * c.E_star * r_eff * r_eff * r_eff; }
+inline double hold_energy(const PairCoeffs& c, double r_eff, const Vec3* t_h) {
+  const double k = hold_stiffness(c, r_eff);
+  return k > 0.0 ? 0.5 * norm2(*t_h) / k : 0.0;
+}
+
+struct Limited {
+  Vec3 t;      // the moment
+  double d;    // dissipated over the step (J), at w
+  Vec3 t_d;    // its dissipative part
+};
+
+inline Limited limited_torque(const Vec3& w, const Vec3& wdot_f, double mob, double M, double dt, double k_h, Vec3& t_h) {
   const double inv_mob = mob > 0.0 ? 1.0 / mob : 0.0;
-  const Vec3 held = -inv_mob * (wdot_f + (dt > 0.0 ? kStaticGain / (dt > 0.0 ? dt : 1.0) : 0.0) * w);  // dt = 0: forces without a step
+  const double u_old = k_h > 0.0 ? 0.5 * norm2(t_h) / k_h : 0.0;
+  t_h -= (k_h * dt) * w;
+  const Vec3 own = -inv_mob * wdot_f;  // cancels this contact's friction torque
+  const Vec3 rate = own - (inv_mob * (dt > 0.0 ? kStaticGain / (dt > 0.0 ? dt : 1.0) : 0.0)) * w;  // dt = 0: forces without a step
+  const Vec3 held = t_h + rate;
   const double h2 = norm2(held), w2 = norm2(w);
-  const Vec3 dir = w2 > 0.0 ? (-1.0 / std::sqrt(w2 > 0.0 ? w2 : 1.0)) * w : (1.0 / std::sqrt(h2 > 0.0 ? h2 : 1.0)) * held;
-  const bool stuck = h2 <= M * M;
-  const Vec3 dyn = M * dir;
-  return {stuck ? held.x : dyn.x, stuck ? held.y : dyn.y, stuck ? held.z : dyn.z};
+  if (h2 <= M * M) return {held, -dot(rate, w) * dt, rate};
+  const Vec3 dir = w2 > 0.0 ? (-1.0 / std::sqrt(w2)) * w : (1.0 / std::sqrt(h2)) * held;
+  const Vec3 t = M * dir;
+  // the held moment that, with the friction-cancelling part, is the moment applied: a rotation
+  // that stops is held at once (with t_h = t that part would count twice and keep the contact at
+  // its cap, chattering about rest as plain model A; the g w / dt part is damping, not held)
+  // (capped at M like the moment itself: what the spring holds vanishes with the load, as the contact ends)
+  const Vec3 rest = t - own;
+  const double r2 = norm2(rest);
+  const Vec3 capped = r2 > M * M ? (M / std::sqrt(r2)) * rest : rest;
+  t_h = k_h > 0.0 ? capped : Vec3{};  // (k_h = 0: no held moment, the static branch's rate term alone)
+  const double u_new = k_h > 0.0 ? 0.5 * norm2(t_h) / k_h : 0.0;
+  return {t, -dot(t, w) * dt - (u_new - u_old), t};
 }
 
 // the relative form (cdt, edem_rvd): T on i, -T on the other body, against the
 // tangential part of w (omega_i - omega_j, or against a wall the chosen rotation)
-inline RollingOut relative(double mu_r, const ContactKinematics& k, const Vec3& w_full, const Vec3& f_t, double f_load,
-                           double dt) {
+inline RollingOut relative(const PairCoeffs& c, const ContactKinematics& k, const Vec3& w_full, const Vec3& f_t,
+                           double f_load, double dt, Vec3* t_h) {
   const Vec3 w = tangential_part(w_full, k.n);
   const Vec3 fxn = cross(f_t, k.n);  // friction's torque per arm, on i and on j alike
   const Vec3 wdot_f = (k.arm_i * k.inv_inertia_i - k.arm_j * k.inv_inertia_j) * fxn;
   const double mob = k.inv_inertia_i + k.inv_inertia_j;
-  const double M = mu_r * k.r_eff * (f_load > 0.0 ? f_load : 0.0);
-  const Vec3 t = limited_torque(w, wdot_f, mob, M, dt);
-  return {t, -1.0 * t, -dot(t, w) * dt, t, -1.0 * t};
+  const double M = c.mu_roll * k.r_eff * (f_load > 0.0 ? f_load : 0.0);
+  rotate_into_tangent_plane(*t_h, k.n);
+  const Limited l = limited_torque(w, wdot_f, mob, M, dt, hold_stiffness(c, k.r_eff), *t_h);
+  return {l.t, -1.0 * l.t, l.d, l.t_d, -1.0 * l.t_d};
 }
 
 }  // namespace rolling_detail
@@ -92,13 +134,16 @@ inline RollingOut relative(double mu_r, const ContactKinematics& k, const Vec3& 
 // Dissipated over the step: -M_r.omega_r dt at the drift's omega_r (with the kernels' second half).
 struct CdtRolling {
   static constexpr const char* kName = "cdt";
-  static constexpr bool kHasHistory = false;
+  static constexpr bool kHasHistory = true;  // the held moment
+  static constexpr int kHistorySlots = 1;
   static constexpr bool kNeedsSpin = true;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
-                           double dt, Vec3*) {
-    return rolling_detail::relative(c.mu_roll, k, k.w_rel, f_t, f_load, dt);
+                           double dt, Vec3* t_h) {
+    return rolling_detail::relative(c, k, k.w_rel, f_t, f_load, dt, t_h);
   }
-  static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
+  static double energy(const PairCoeffs& c, double, double r_eff, const Vec3* t_h) {
+    return rolling_detail::hold_energy(c, r_eff, t_h);
+  }
 };
 
 // EDEM's RVD rolling friction (Altair EDEM help, "RVD Rolling Friction Model"):
@@ -109,19 +154,22 @@ struct CdtRolling {
 // Static branch as cdt.
 struct EdemRvdRolling {
   static constexpr const char* kName = "edem_rvd";
-  static constexpr bool kHasHistory = false;
+  static constexpr bool kHasHistory = true;  // the held moment
+  static constexpr int kHistorySlots = 1;
   static constexpr bool kNeedsSpin = true;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
-                           double dt, Vec3*) {
+                           double dt, Vec3* t_h) {
     const bool wall = k.arm_j == 0.0;
     const Vec3 w{wall ? k.w_i.x : k.w_rel.x, wall ? k.w_i.y : k.w_rel.y, wall ? k.w_i.z : k.w_rel.z};
-    RollingOut out = rolling_detail::relative(c.mu_roll, k, w, f_t, f_load, dt);
+    RollingOut out = rolling_detail::relative(c, k, w, f_t, f_load, dt, t_h);
     // against a wall the moment acts on omega_i, its reaction on the wall's rotation w_j: the
     // loss is -M.(omega_i' - w_j) dt, relative() counted -M.omega_i' dt
     if (wall) out.d += dot(out.m_i, k.w_j) * dt;
     return out;
   }
-  static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
+  static double energy(const PairCoeffs& c, double, double r_eff, const Vec3* t_h) {
+    return rolling_detail::hold_energy(c, r_eff, t_h);
+  }
 };
 
 // EDEM's standard rolling friction (Altair EDEM help, "Standard Rolling Friction Model"):
@@ -132,23 +180,31 @@ struct EdemRvdRolling {
 // as in EDEM).  Against a wall, the wall's reaction is -tau_i.  Twice the cdt
 // torque for equal spheres rolling on each other (R_i = 2 R*), and a torque on
 // two spheres turning together, where the relative laws give none.  Static
-// branch per particle as cdt.  Dissipated: -(tau_i.omega_i + tau_j.omega_j) dt (drift's; kernels add the rest).
+// branch per particle as cdt, each particle with its own held moment (two per
+// contact between particles, one against a wall: its rotation is the wall's).
+// Dissipated: -(tau_i.omega_i + tau_j.omega_j) dt less the held moments' stored energy's change.
 struct EdemStandardRolling {
   static constexpr const char* kName = "edem_standard";
-  static constexpr bool kHasHistory = false;
+  static constexpr bool kHasHistory = true;  // the held moments of i and of j
+  static constexpr int kHistorySlots = 2;    // t_h[0] i's, t_h[1] j's (a wall's stays 0)
   static constexpr bool kNeedsSpin = true;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
-                           double dt, Vec3*) {
+                           double dt, Vec3* t_h) {
     using rolling_detail::limited_torque;
     const double load = c.mu_roll * (f_load > 0.0 ? f_load : 0.0);
+    const double k_h = rolling_detail::hold_stiffness(c, k.r_eff);
     const Vec3 fxn = cross(f_t, k.n);
-    const Vec3 ti = limited_torque(k.w_i, (k.arm_i * k.inv_inertia_i) * fxn, k.inv_inertia_i, load * k.arm_i, dt);
-    const Vec3 tj_own = limited_torque(k.w_j, (k.arm_j * k.inv_inertia_j) * fxn, k.inv_inertia_j, load * k.arm_j, dt);
     const bool wall = k.arm_j == 0.0;
-    const Vec3 tj{wall ? -ti.x : tj_own.x, wall ? -ti.y : tj_own.y, wall ? -ti.z : tj_own.z};
-    return {ti, tj, -(dot(ti, k.w_i) + dot(tj, k.w_j)) * dt, ti, tj};
+    const rolling_detail::Limited li =
+        limited_torque(k.w_i, (k.arm_i * k.inv_inertia_i) * fxn, k.inv_inertia_i, load * k.arm_i, dt, k_h, t_h[0]);
+    if (wall) return {li.t, -1.0 * li.t, li.d - dot(-1.0 * li.t, k.w_j) * dt, li.t_d, -1.0 * li.t_d};
+    const rolling_detail::Limited lj =
+        limited_torque(k.w_j, (k.arm_j * k.inv_inertia_j) * fxn, k.inv_inertia_j, load * k.arm_j, dt, k_h, t_h[1]);
+    return {li.t, lj.t, li.d + lj.d, li.t_d, lj.t_d};
   }
-  static double energy(const PairCoeffs&, double, double, const Vec3*) { return 0.0; }
+  static double energy(const PairCoeffs& c, double, double r_eff, const Vec3* t_h) {
+    return rolling_detail::hold_energy(c, r_eff, &t_h[0]) + rolling_detail::hold_energy(c, r_eff, &t_h[1]);
+  }
 };
 
 // Model C, elastic-plastic spring-dashpot (EPSD):
@@ -164,6 +220,7 @@ struct EdemStandardRolling {
 struct EpsdRolling {
   static constexpr const char* kName = "epsd";
   static constexpr bool kHasHistory = true;
+  static constexpr int kHistorySlots = 1;
   static constexpr bool kNeedsSpin = false;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3&, double f_n, double s_n,
                            double dt, Vec3* m_k) {
