@@ -51,27 +51,26 @@ inline Vec3 tangential_part(const Vec3& w, const Vec3& n) { return w - dot(w, n)
 // what holds a contact at rest is remembered.
 //   wdot_f  the rate of change of w this contact's friction force gives alone (rad/s^2)
 //   mob     dw/dt per N m of this torque (1/(kg m^2))
-//   T_h     the contact's held moment (history), turned into the tangent plane,
-//           T_h <- T_h - k_h w dt  (k_h = kHoldStiffness E* R*^3: a stiff rolling spring)
+//   T_h     the contact's held moment (history), T_h <- T_h - k_h w dt,
+//           k_h = kHoldStiffness E* R*^3 (a stiff rolling spring)
 // Static (what holds w at rest, if within M):
 //   T_s = T_h - (wdot_f + g w / dt) / mob,   |T_s| <= M
-// The second term cancels the contact's own friction torque and takes the
+// The rate term cancels the contact's own friction torque and takes the
 // fraction g of w off per step (g = 1/8 keeps the sum over a particle's
 // contacts below the stability bound 2 for up to 16 contacts).  It alone holds
-// a sphere on an incline, whose friction is its only torque; in a heap each
-// sphere is turned by its other contacts' friction too, and a rate alone then
-// holds only at a creep w ~ (their torque) mob dt / g: the heap of
-// scenarios/lab/repose_heap.yaml crept at cm/s and stood 5 deg below EPSD's.
-// T_h integrates that creep into a moment that balances the other contacts'
-// torques, so a packing stands still.  Beyond M the dynamic branch
-// T = -M w/|w| (w = 0: along T_s), and T_h = T + wdot_f / mob, what with the
-// friction-cancelling term gives T, capped at M (the held moment at the cap, as
-// EPSD's spring: its energy vanishes with the load as the contact ends).  k_h's deflection at the cap, M / k_h ~ 13 mu_r (delta/R*)^1.5
-// rad, is a few mrad; its oscillation with the sphere's inertia is
-// omega dt < 0.1 per contact at a Rayleigh fraction 0.2.
-// Energy: T_h's part is stored, |T_h|^2 / (2 k_h) (hold_energy); the rest is
-// dissipated, -(T - T_h).w dt while static, and -T.w dt minus the stored
-// energy's change when the cap is reached.
+// a sphere on an incline, whose friction is its only torque; in a packing a
+// sphere is turned by its other contacts' friction too, which a rate holds
+// only at a creep w ~ (their torque) mob dt / g (the heap of
+// scenarios/lab/repose_heap.yaml crept at mm/s and stood 5 deg below EPSD's).
+// T_h integrates that creep into a moment that balances those torques.
+// Beyond M the dynamic branch T = -M w/|w| (w = 0: along T_s), and
+// T_h = T + wdot_f / mob capped at M: what with the friction-cancelling part
+// gives T, so a rotation that stops is held at once, and whose energy vanishes
+// with the load as the contact ends.  k_h's deflection at the cap,
+// M / k_h ~ 13 mu_r (delta/R*)^1.5 rad, is a few mrad; its oscillation with the
+// sphere's inertia is omega dt < 0.3 per contact at a Rayleigh fraction 0.2.
+// Energy: |T_h|^2 / (2 k_h) is stored (hold_energy); dissipated, -(T - T_h).w dt
+// while static, -T.w dt less the stored energy's change at the cap.
 inline constexpr double kStaticGain = 0.125;
 inline constexpr double kHoldStiffness = 0.1;  // k_h / (E* R*^3)
 
@@ -98,10 +97,9 @@ inline Limited limited_torque(const Vec3& w, const Vec3& wdot_f, double mob, dou
   if (h2 <= M * M) return {held, -dot(rate, w) * dt, rate};
   const Vec3 dir = w2 > 0.0 ? (-1.0 / std::sqrt(w2)) * w : (1.0 / std::sqrt(h2)) * held;
   const Vec3 t = M * dir;
-  // the held moment that, with the friction-cancelling part, is the moment applied: a rotation
-  // that stops is held at once (with t_h = t that part would count twice and keep the contact at
-  // its cap, chattering about rest as plain model A; the g w / dt part is damping, not held)
-  // (capped at M like the moment itself: what the spring holds vanishes with the load, as the contact ends)
+  // the held moment that with the friction-cancelling part gives t (t_h = t would count that part
+  // twice and keep the contact at its cap, chattering about rest as plain model A; the g w / dt
+  // part is damping, not held), capped at M so that it vanishes with the load
   const Vec3 rest = t - own;
   const double r2 = norm2(rest);
   const Vec3 capped = r2 > M * M ? (M / std::sqrt(r2)) * rest : rest;

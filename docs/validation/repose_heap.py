@@ -95,7 +95,7 @@ def main():
         subprocess.run(cmd, check=True)
         with open(os.path.join(out, "sweep.csv")) as fh:
             for row in csv.DictReader(fh):
-                case = os.path.join(out, "case_%03d" % int(row["case"]))
+                case = os.path.join(out, row["case"])
                 m, sd, n, h = fit_angle(case)
                 rows.append(dict(law=law, mu_r=float(row["interactions.default.rolling_friction"]),
                                  mu=float(row["interactions.default.friction"]), angle_deg=m, spread_deg=sd,
