@@ -25,7 +25,7 @@
 
 namespace augur::app {
 
-constexpr char kCheckpointVersion = '5';  // 4: the contacts' cohesion history; 5: cdt's and edem_rvd's held moment
+constexpr char kCheckpointVersion = '6';  // 4: the contacts' cohesion history; 5: cdt's and edem_rvd's held moment; 6: mass lost through walls
 constexpr std::size_t kCheckpointHeaderBytes = 32;
 
 // FNV-1a 64 of the scenario text after overrides (Scenario::text, what the run

@@ -44,8 +44,8 @@ std::optional<HealthFailure> HealthMonitor::check(const HealthRow& r) {
                                  num(lim_.max_overlap_ratio) + "): the contacts are too soft for the load or the step too large");
   if (lost > lim_.max_lost_fraction)
     failed("lost_mass", num(r.lost_kg) + " kg, " + num(100 * lost) + " % of the " + num(r.inserted_kg) +
-                                   " kg inserted, left the domain outside an outlet (health.max_lost_fraction: " +
-                                   num(lim_.max_lost_fraction) + "): particles escaped through a wall");
+                                   " kg inserted, left the domain outside an outlet or were forced through a wall (health.max_lost_fraction: " +
+                                   num(lim_.max_lost_fraction) + "; summary.json mass.lost_through_walls_kg names the walls)");
   if (residual > lim_.max_energy_residual)
     failed("energy_residual", "the energy balance misses " + num(r.energy_residual_J) + " J, " + num(100 * residual) +
                                          " % of the energy exchanged (" + num(r.energy_gross_J) +

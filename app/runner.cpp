@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
 #include <functional>
 #include <map>
 #include <fstream>
@@ -254,9 +255,15 @@ class Runner {
     if (s.mass.inlet_backlog_kg > 0.05 * std::max(L.inserted_kg, 1e-30))
       say(ctl_.log, "augur: warning: the inlets are %.6g kg behind their mass rate: the inlet region is blocked\n",
           s.mass.inlet_backlog_kg);
-    if (L.lost > 0)
+    if (L.lost > L.crossed)
       say(ctl_.log, "augur: warning: %lld particles (%.6g kg) left the domain and were counted as lost\n",
-          static_cast<long long>(L.lost), L.lost_kg);
+          static_cast<long long>(L.lost - L.crossed), L.lost_kg - std::accumulate(L.crossed_kg.begin(), L.crossed_kg.end(), 0.0));
+    for (std::size_t w = 0; w < sc_.model.walls.size(); ++w)
+      if (L.crossed_kg[w] > 0)
+        say(ctl_.log,
+            "augur: warning: %.6g kg of particles were found on the solid side of wall '%s' (forced through it) and "
+            "were counted as lost\n",
+            L.crossed_kg[w], sc_.model.walls[w].name.c_str());
     if (sc_.model.energy_tally && sc_.model.contact.coulomb_limit == dem::CoulombLimit::total)
       say(ctl_.log, "augur: warning: contact.coulomb_limit total: the energy balance is not exact (the tangential "
                     "spring's energy near separation has no bound; docs/validation/contact_models.md)\n");
@@ -559,6 +566,9 @@ class Runner {
     m.discharged_kg = L.discharged_kg;
     m.lost_kg = L.lost_kg;
     m.lost_particles = L.lost;
+    m.crossed_particles = L.crossed;
+    for (std::size_t w = 0; w < sc_.model.walls.size(); ++w)
+      if (L.crossed_kg[w] > 0) m.lost_through_walls_kg.emplace_back(sc_.model.walls[w].name, L.crossed_kg[w]);
     m.closure_error_kg = L.inserted_kg - m.present_kg - L.discharged_kg - L.lost_kg;
     for (double d : L.inlet_debt_kg) m.inlet_backlog_kg += d;
     for (std::size_t k = 0; k < sc_.model.outlets.size(); ++k)

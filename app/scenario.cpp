@@ -18,7 +18,9 @@
 
 #include "app/strict_yaml.hpp"
 #include "dem/contact/registry.hpp"
+#include "dem/rng.hpp"
 #include "dem/trimesh.hpp"
+#include "dem/walls.hpp"
 #include "geometry/inspect.hpp"
 #include "geometry/mesh_io.hpp"
 #include "geometry/screw.hpp"
@@ -520,6 +522,12 @@ void read_walls(Obj& root, dem::Model& model, const std::filesystem::path& base_
       const Vec3 a = w.direction("axis", {0, 0, 1});
       const double r = w.num("radius_m", "a radius > 0 (m)", positive);
       wall = dem::Wall::cylinder(name, p, a, r, w.boolean("inside", true), mat);
+      if (w.has("thickness_m")) {
+        wall.thickness = w.num("thickness_m", "a wall thickness > 0 and below the diameter (m)",
+                               [r](double t) { return t > 0 && t < 2 * r; });
+        if (w.has("inside"))
+          w.fail("inside", "no 'inside' with thickness_m: a tube has particles on both sides (leave out one of the two)");
+      }
       if (w.has("extent_m")) {
         const std::vector<double> e = w.numbers("extent_m", "an axial distance from axis_point_m (m)", any);
         if (e.size() != 2 || !(e[1] > e[0])) w.fail("extent_m", "[lo, hi] with hi > lo (m, along the axis from axis_point_m)");
@@ -1414,6 +1422,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   };
   // a fill or inlet region must lie in the domain (along its closed axes): what it places
   // outside is lost at once
+  std::vector<std::pair<Obj, dem::Region>> placed;
   auto inside_domain = [&](Obj& o, const dem::Region& r) {
     Vec3 lo, hi;
     r.bounds(lo, hi);
@@ -1424,6 +1433,24 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
                              ", " + number_text(m.domain.lo.z) + "], hi_m [" + number_text(m.domain.hi.x) + ", " +
                              number_text(m.domain.hi.y) + ", " + number_text(m.domain.hi.z) +
                              "]): the particles it places outside are lost at once");
+    placed.emplace_back(o, r);  // checked against the walls' sides once the meshes are checked (below)
+  };
+  // a fill or inlet region must not lie wholly on a wall's solid side (inside a
+  // closed mesh, behind a plane), where nothing can be placed
+  auto on_particle_side = [&](Obj& o, const dem::Region& r) {
+    augur::Rng rng(0x5eed);
+    const dem::WallState at_start;  // t = 0: every body frame is the world frame
+    for (const dem::Wall& w : m.walls) {
+      int solid = 0;
+      constexpr int kSamples = 256;
+      for (int k = 0; k < kSamples; ++k) solid += dem::on_solid_side(w, at_start, r.sample(rng)) ? 1 : 0;
+      if (solid == kSamples)
+        o.fail("region", "a region on the particles' side of wall '" + w.name + "': every point of it lies " +
+                             (w.kind == dem::Wall::Kind::mesh ? "inside the solid that the closed mesh bounds"
+                                                              : "on the wall's far side") +
+                             " (the particles live where a mesh's normals and a plane's normal point, inside or "
+                             "outside a cylinder as it says), so nothing can be placed there");
+    }
   };
   std::set<std::string> names;
   for (Obj& o : root.list("fill")) {
@@ -1499,6 +1526,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     if (tm.mean_edge_length() < 0.01 * 2 * rmin)
       fail("its mean triangle edge (" + std::to_string(tm.mean_edge_length()) + " m) is below a hundredth of the smallest particle");
   }
+  for (auto& [o, r] : placed) on_particle_side(o, r);
 
   // neighbour search
   {

@@ -162,6 +162,8 @@ JsonValue to_json(const Summary& s) {
   for (const WallLoadSummary& w : s.walls_final)
     walls.emplace_back(w.name, JsonValue::Object{{"force_N", vec(w.force_N)}, {"torque_Nm", vec(w.torque_Nm)}});
   const MassSummary& m = s.mass;
+  JsonValue::Object through_walls;
+  for (const auto& [wall, kg] : m.lost_through_walls_kg) through_walls.emplace_back(wall, kg);
   return JsonValue::Object{
       {"scenario", s.scenario},
       {"status", std::string(name(s.status))},
@@ -189,6 +191,8 @@ JsonValue to_json(const Summary& s) {
                                  {"discharged_kg", m.discharged_kg},
                                  {"lost_kg", m.lost_kg},
                                  {"lost_particles", m.lost_particles},
+                                 {"crossed_particles", m.crossed_particles},
+                                 {"lost_through_walls_kg", through_walls},
                                  {"closure_error_kg", m.closure_error_kg},
                                  {"inlet_backlog_kg", m.inlet_backlog_kg}}},
       {"outlets", outlets},

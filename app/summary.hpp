@@ -43,6 +43,8 @@ struct Series {
 struct MassSummary {
   double inserted_kg = 0, present_kg = 0, discharged_kg = 0, lost_kg = 0;
   std::int64_t lost_particles = 0;
+  std::int64_t crossed_particles = 0;  // of the lost: found on a wall's solid side (dem::Crossing)
+  std::vector<std::pair<std::string, double>> lost_through_walls_kg;  // per wall that lost any (name, kg)
   double closure_error_kg = 0;   // inserted - present - discharged - lost
   double inlet_backlog_kg = 0;   // mass the inlets owed but could not place (blocked inlet region)
 };

@@ -37,6 +37,7 @@ namespace {
 struct Options {
   std::int64_t steps = -1, dilute_steps = -1;  // -1: the case's
   std::int64_t count = 4096;
+  double friction = -1;              // -1: the case's
   int threads = 2;                   // second Augur run (speed-up); 1 skips it
   std::vector<std::int64_t> n_list{1000, 10000, 100000, 1000000};
   std::int64_t scaling_steps = 1000;  // (a third of it from 5e5 particles on)
@@ -62,6 +63,7 @@ const char* kHelp =
     "  --steps N           total steps (33334)\n"
     "  --dilute-steps N    steps of the dilute phase (8334); the rest is the dense phase\n"
     "  --count N           particles of the comparison case (4096)\n"
+    "  --friction MU       sliding friction, particle-particle and particle-wall (0.5)\n"
     "  --threads N         thread count of the speed-up run (2; 1 skips it)\n"
     "  --n-list A,B,..     particle counts of the scaling table (1000,10000,100000,1000000; 'none' skips)\n"
     "  --scaling-steps N   steps timed per scaling run (1000; a third of it from 5e5 particles on)\n"
@@ -106,6 +108,14 @@ int parse(const std::vector<std::string>& args, Options& o) {
     if (a == "--steps") { if (!integer(o.steps, 1)) return 2; }
     else if (a == "--dilute-steps") { if (!integer(o.dilute_steps, 0)) return 2; }
     else if (a == "--count") { if (!integer(o.count, 1)) return 2; }
+    else if (a == "--friction") {
+      if (!value(s)) return 2;
+      if (!parse_number(s, o.friction) || !(o.friction >= 0 && o.friction <= 10)) {
+        std::fprintf(stderr, "augur bench settle: --friction wants a sliding friction coefficient in [0, 10], not '%s'\n",
+                     s.c_str());
+        return 2;
+      }
+    }
     else if (a == "--threads") { if (!integer(v, 1)) return 2; o.threads = static_cast<int>(v); }
     else if (a == "--scaling-steps") { if (!integer(o.scaling_steps, 1)) return 2; }
     else if (a == "--repeat") { if (!integer(v, 1)) return 2; o.repeat = static_cast<int>(v); }
@@ -467,6 +477,7 @@ int settle_command(const std::vector<std::string>& args) {
   if (pr != 0) return 2;
   SettleCase c;
   c.count = o.count;
+  if (o.friction >= 0) c.friction = o.friction;
   if (o.steps > 0) c.steps = o.steps;
   if (o.dilute_steps >= 0) c.dilute_steps = o.dilute_steps;
   if (o.steps > 0 && o.dilute_steps < 0) c.dilute_steps = c.steps / 4;

@@ -221,6 +221,16 @@ inline void carry_patch_history(WallList& L, std::size_t k0, std::size_t k1, con
   }
 }
 
+// true if the nearest accepted contact of a closed mesh has the centre c_B in
+// the solid (TriMesh::side); a centre on the surface is not
+inline bool in_solid_side(const TriMesh& mesh, const Vec3& c_B, const std::int32_t* tris, int n, const ClosestPoint* cps,
+                          const std::uint8_t* accepted) {
+  int best = -1;
+  for (int q = 0; q < n; ++q)
+    if (accepted[q] && (best < 0 || cps[q].dist2 < cps[best].dist2)) best = q;
+  return best >= 0 && cps[best].dist2 > 0 && mesh.side(tris[best], cps[best], c_B) < 0;
+}
+
 // The wall contacts of particle i: found, and queued in bt.  A law whose
 // contacts hold in tension (Law::kTension) keeps a contact whose history says
 // it holds (the law breaks it beyond its reach); its mesh contacts are
@@ -242,8 +252,15 @@ void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::
     const Vec3 c = P.x[i] + ws.image_shift[code >> kImageShift];
     if (w.kind != Wall::Kind::mesh) {
       const WallTouch touch = touch_analytic(w, wst, c);
-      bool touching = touch.gap < R && touch.gap > -R;
-      if constexpr (Law::kTension) touching = (touch.gap < R || L.cohesion[k] > 0.0) && touch.gap > -R;
+      if (touch.gap < 0) {  // the centre is on the wall's solid side
+        th.crossed.push_back({static_cast<std::uint32_t>(i), wi});
+        if (L.active[k]) clear_history(L, static_cast<std::size_t>(k));
+        L.active[k] = 0;
+        ++k;
+        continue;
+      }
+      bool touching = touch.gap < R;
+      if constexpr (Law::kTension) touching = touch.gap < R || L.cohesion[k] > 0.0;
       if (touching) {
         wall_contact<Law, kTally>(model, st, ws, th, bt, i, c, static_cast<std::size_t>(k), wi, wst, touch);
         L.active[k] = 1;
@@ -268,6 +285,15 @@ void wall_forces(const Model& model, State& st, const Workspace& ws, Workspace::
     const double radius = Law::kTension ? R + ws.contact_reach_m : R;
     resolve_mesh_contacts(*w.mesh, c_B, radius, &L.feature[k], n, me.cps.data(), me.accepted.data(), ws.wall_cos_smooth[wi],
                           sh.shift, sh.count);
+    if (w.mesh->closed() && in_solid_side(*w.mesh, c_B, &L.feature[k], n, me.cps.data(), me.accepted.data())) {
+      th.crossed.push_back({static_cast<std::uint32_t>(i), wi});
+      for (std::int64_t q = k; q < kend; ++q) {
+        if (L.active[q]) clear_history(L, static_cast<std::size_t>(q));
+        L.active[q] = 0;
+      }
+      k = kend;
+      continue;
+    }
     carry_patch_history(L, static_cast<std::size_t>(k), static_cast<std::size_t>(kend), me.accepted.data());
     for (int q = 0; q < n; ++q) {
       const std::size_t entry = static_cast<std::size_t>(k + q);
@@ -457,6 +483,7 @@ void chunk_contacts(const Model& model, State& st, Workspace& ws, int chunk, int
   for (auto& wl : th.wall_loads) wl = {};
   th.pair_contacts = th.wall_contacts = 0;
   th.max_overlap_ratio = 0;
+  th.crossed.clear();
   for (double& d : th.dissipated_J) d = 0;
 
   // raw pointers and local counters: stores into the force arrays cannot then

@@ -132,15 +132,16 @@ class SphereHash {
   std::unordered_map<std::int64_t, std::vector<std::int32_t>> cells_;
 };
 
-// true if a sphere at c of radius r is clear of every wall (on the particle side of planes)
+// true if a sphere at c of radius r is clear of every wall, on its particles' side
 bool clear_of_walls(const Model& m, const State& s, const Vec3& c, double r) {
   std::vector<int> tris;
   for (std::size_t w = 0; w < m.walls.size(); ++w) {
     const Wall& wall = m.walls[w];
     if (wall.kind == Wall::Kind::mesh) {
       tris.clear();
-      wall.mesh->triangles_near(s.walls[w].X_WB.to_body(c), r, tris);
-      if (!tris.empty()) return false;
+      const Vec3 c_B = s.walls[w].X_WB.to_body(c);
+      wall.mesh->triangles_near(c_B, r, tris);
+      if (!tris.empty() || wall.mesh->in_solid(c_B)) return false;  // touching, or in a closed mesh's solid
     } else if (touch_analytic(wall, s.walls[w], c).gap < r) {
       return false;
     }

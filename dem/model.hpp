@@ -82,8 +82,10 @@ struct WallList {
 struct MassLedger {
   double inserted_kg = 0;
   double discharged_kg = 0;   // through outlets
-  double lost_kg = 0;         // left the domain (or a non-finite state)
+  double lost_kg = 0;         // left the domain (or a non-finite state), or crossed a wall
   std::int64_t inserted = 0, discharged = 0, lost = 0;
+  std::int64_t crossed = 0;            // of the lost: particles found on a wall's solid side (Crossing)
+  std::vector<double> crossed_kg;      // per wall: mass lost through it (included in lost_kg)
   std::vector<double> outlet_kg;       // per outlet
   std::vector<double> inlet_kg;        // per inlet
   std::vector<double> inlet_debt_kg;   // per inlet: mass due but not yet placed
@@ -134,6 +136,14 @@ struct State {
   bool lists_valid = false;   // false forces a rebuild before the next force evaluation
 };
 
+// A particle whose centre is on the solid side of a wall: behind a plane, beyond
+// a cylinder's surface on the side away from the particles, or in the solid of a
+// closed mesh.  It gets no force from that wall (a push through it would grow
+// with the depth) and is removed after the step, counted as lost through the wall.
+struct Crossing {
+  std::uint32_t particle = 0, wall = 0;
+};
+
 // What one step measured (derived; recomputed every step).
 struct StepReport {
   std::int64_t pair_contacts = 0;
@@ -163,7 +173,9 @@ struct Workspace {
     std::vector<WallLoad> wall_loads;
     std::int64_t pair_contacts = 0, wall_contacts = 0;
     double max_overlap_ratio = 0;
-    double dissipated_J[6] = {};      // this step: pair normal, tangential, rolling; wall normal, tangential, rolling
+    double dissipated_J[6] = {};
+    // particles whose centre this step is on a wall's solid side (Crossing); removed after the step
+    std::vector<Crossing> crossed;      // this step: pair normal, tangential, rolling; wall normal, tangential, rolling
   };
   // Scratch of one team member (the chunk it runs uses it).
   struct Member {

@@ -30,6 +30,7 @@ Simulation::Simulation(Model model, std::uint64_t seed) : model_(std::move(model
     wall_reach_.push_back(model_.walls[w].reach(model_.domain.lo, model_.domain.hi));
   }
   state_.ledger.outlet_kg.assign(model_.outlets.size(), 0.0);
+  state_.ledger.crossed_kg.assign(model_.walls.size(), 0.0);
   state_.ledger.inlet_kg.assign(model_.inlets.size(), 0.0);
   state_.ledger.inlet_debt_kg.assign(model_.inlets.size(), 0.0);
   state_.ledger.inlet_next_diameter_m.assign(model_.inlets.size(), 0.0);
@@ -123,12 +124,38 @@ std::size_t Simulation::add_particle(int material, double radius_m, const Vec3& 
 // restore between steps, changing sticking contacts' forces (a stick-regime
 // oblique impact's spin changed by 3 % with a particle added every 7 steps).
 void Simulation::refresh_forces() {
-  rebuild_lists();
   const double dt = model_.dt_s;
-  model_.dt_s = 0.0;
-  forces_(model_, state_, ws_, report_);
-  model_.dt_s = dt;
+  do {
+    rebuild_lists();
+    model_.dt_s = 0.0;
+    forces_(model_, state_, ws_, report_);
+    model_.dt_s = dt;
+  } while (remove_crossed());
   report_.rebuilt = true;
+}
+
+// Removes the particles the force kernel found on a wall's solid side
+// (Crossing), counted as lost through that wall; true if there were any.
+bool Simulation::remove_crossed() {
+  Particles& P = state_.particles;
+  std::vector<std::uint8_t> keep;
+  MassLedger& M = state_.ledger;
+  for (const auto& th : ws_.chunks)
+    for (const Crossing& c : th.crossed) {
+      if (keep.empty()) keep.assign(P.size(), 1);
+      if (!keep[c.particle]) continue;  // two periodic images, or two walls
+      keep[c.particle] = 0;
+      const double m = P.mass[c.particle];
+      M.lost_kg += m;
+      ++M.lost;
+      ++M.crossed;
+      M.crossed_kg[c.wall] += m;
+      state_.energy.lost_J += mechanical_energy(c.particle);
+    }
+  if (keep.empty()) return false;
+  P.compact(keep);
+  state_.lists_valid = false;
+  return true;
 }
 
 // kinetic (translation, rotation) + gravitational energy of particle i (J); 0 for a non-finite state
@@ -281,6 +308,7 @@ void Simulation::step() {
   ws_.kick_half_dt = 0.5 * dt;  // the kernel kicks each thread's particles once their forces are summed
   forces_(model_, state_, ws_, report_);
   ws_.kick_half_dt = 0;
+  remove_crossed();  // (the next step rebuilds the lists)
 }
 
 double Simulation::particle_mass_kg() const {
@@ -310,7 +338,8 @@ double Simulation::largest_radius() const {
 
 void Simulation::restore(State s) {
   state_ = std::move(s);
-  if (state_.walls.size() != model_.walls.size() || state_.energy.wall_work_J.size() != model_.walls.size())
+  if (state_.walls.size() != model_.walls.size() || state_.energy.wall_work_J.size() != model_.walls.size() ||
+      state_.ledger.crossed_kg.size() != model_.walls.size())
     throw std::invalid_argument("checkpoint has a different number of walls");
   ws_.contact_reach_m = contact_reach_(model_.materials, largest_radius());
   partition_threads();

@@ -4,6 +4,7 @@
 //   1. half kick and drift:   v += dt/2 (F/m + g),  w += dt/2 T/I,  x += dt v
 //   2. walls move to t + dt (prescribed motion, or as set by a coupled model)
 //   3. sinks: particles in an outlet are discharged, those leaving the domain lost
+//      (those the last force evaluation found on a wall's solid side were removed after it)
 //   4. sources: inlets place the particles that are due
 //   5. neighbour and wall-candidate lists rebuilt if a particle moved more than
 //      half the skin, a wall moved far enough, or particles came or went
@@ -84,6 +85,7 @@ class Simulation {
   double drift(int& leaving);
   void move_walls();
   void remove_sinks(int leaving);
+  bool remove_crossed();
   void feed_inlets();
   void rebuild_lists();
   double largest_radius() const;

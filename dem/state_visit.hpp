@@ -57,6 +57,8 @@ void visit(Archive& ar, S& s) {
   ar("ledger", "inserted", s.ledger.inserted);
   ar("ledger", "discharged", s.ledger.discharged);
   ar("ledger", "lost", s.ledger.lost);
+  ar("ledger", "crossed", s.ledger.crossed);
+  ar("ledger", "crossed_kg", s.ledger.crossed_kg);
   ar("ledger", "outlet_kg", s.ledger.outlet_kg);
   ar("ledger", "inlet_kg", s.ledger.inlet_kg);
   ar("ledger", "inlet_debt_kg", s.ledger.inlet_debt_kg);

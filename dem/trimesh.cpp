@@ -77,6 +77,7 @@ void TriMesh::build() {
   edge_off_.assign(1, 0);
   edge_tris_.clear();
   open_edges_ = 0;
+  int shared_by_more = 0;
   for (size_t s = 0; s < sides.size();) {
     size_t e = s;
     while (e < sides.size() && sides[e].a == sides[s].a && sides[e].b == sides[s].b) ++e;
@@ -86,6 +87,7 @@ void TriMesh::build() {
       edge_tris_.push_back(sides[q].tri);
     }
     if (e - s == 1) ++open_edges_;
+    if (e - s > 2) ++shared_by_more;
     if (e - s == 2) {
       // consistent winding: the two triangles traverse the shared edge in opposite directions
       const auto& t0 = tris_[sides[s].tri];
@@ -119,6 +121,27 @@ void TriMesh::build() {
     const double l = norm(nn);
     const Vec3 u = l > 0 ? (1 / l) * nn : Vec3{};
     planes_[static_cast<size_t>(t)] = {u.x, u.y, u.z, dot(u, a)};
+  }
+
+  // a closed mesh's side: enclosed volume and pseudo-normals
+  closed_ = issues_.empty() && open_edges_ == 0 && shared_by_more == 0;
+  volume_ = 0;
+  edge_normal_.clear();
+  vertex_normal_.clear();
+  if (closed_) {
+    edge_normal_.assign(static_cast<size_t>(num_edges()), Vec3{});
+    vertex_normal_.assign(static_cast<size_t>(nv), Vec3{});
+    for (int t = 0; t < nt; ++t) {
+      const auto& q = planes_[static_cast<size_t>(t)];
+      const Vec3 n{q[0], q[1], q[2]};
+      volume_ += dot(vertex(t, 0), cross(vertex(t, 1), vertex(t, 2))) / 6.0;
+      for (int k = 0; k < 3; ++k) {
+        edge_normal_[static_cast<size_t>(tri_edges_[t][k])] += n;
+        // the angle of the triangle at vertex k weights its normal there
+        const Vec3 a = vertex(t, k), e1 = vertex(t, (k + 1) % 3) - a, e2 = vertex(t, (k + 2) % 3) - a;
+        vertex_normal_[static_cast<size_t>(tris_[t][k])] += std::atan2(norm(cross(e1, e2)), dot(e1, e2)) * n;
+      }
+    }
   }
 
   // query grid: cells about one mean edge long, at most ~4M cells
@@ -182,6 +205,36 @@ void TriMesh::triangles_near(const Vec3& p, double r, std::vector<int>& out) con
     if (closest_point_on_triangle(p, vertex(t, 0), vertex(t, 1), vertex(t, 2)).dist2 < r * r) out[w++] = t;
   }
   out.resize(w);
+}
+
+double TriMesh::side(int t, const ClosestPoint& cp, const Vec3& p) const {
+  if (!closed_) return 0;
+  Vec3 n;
+  switch (cp.feature) {
+    case Feature::face: return plane_distance(t, p);
+    case Feature::edge: n = edge_normal_[static_cast<size_t>(edge_id(t, cp.local))]; break;
+    case Feature::vertex: n = vertex_normal_[static_cast<size_t>(vertex_id(t, cp.local))]; break;
+  }
+  return dot(p - cp.point, n);
+}
+
+bool TriMesh::in_solid(const Vec3& p) const {
+  if (!closed_ || cell_off_.empty()) return false;
+  for (int d = 0; d < 3; ++d)
+    if (p[d] < lo_[d] || p[d] > hi_[d]) return volume_ < 0;  // beyond the bounds: in the solid of inward normals only
+  std::vector<int> near;
+  const double span = norm(hi_ - lo_);
+  for (double r = std::max(cell_, 1e-9 * span); near.empty(); r *= 2) {
+    triangles_near(p, r, near);
+    if (r > 2 * span) return volume_ < 0;
+  }
+  int best = -1;
+  ClosestPoint cp;
+  for (const int t : near) {
+    const ClosestPoint c = closest_point_on_triangle(p, vertex(t, 0), vertex(t, 1), vertex(t, 2));
+    if (best < 0 || c.dist2 < cp.dist2) best = t, cp = c;
+  }
+  return side(best, cp, p) < 0;
 }
 
 TriMesh load_mesh(const std::string& path, double unit_scale) {

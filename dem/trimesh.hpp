@@ -96,6 +96,25 @@ class TriMesh {
   int num_edges() const { return static_cast<int>(edge_off_.size()) - 1; }
   int num_open_edges() const { return open_edges_; }
 
+  // A closed mesh (no issues, every edge shared by exactly two triangles) bounds
+  // a solid and has a side: the particles live where its triangles' normals point
+  // (right-handed winding), the other side is the solid.  An open mesh is a sheet
+  // with two usable sides (unsigned distance).
+  bool closed() const { return closed_; }
+  // signed volume enclosed (divergence theorem; > 0: normals point out of the solid), closed meshes only
+  double enclosed_volume_m3() const { return volume_; }
+  // Which side of a closed mesh p lies on, given cp, the closest point of triangle t
+  // to p and the nearest point of the whole surface: > 0 on the particles' side,
+  // < 0 in the solid (the sign of (p - cp) . the feature's pseudo-normal: the face
+  // normal, the sum of an edge's two face normals, the angle-weighted normal of
+  // a vertex; Baerentzen & Aanaes 2005, exact for the nearest point of a closed
+  // manifold).  0 for an open mesh.
+  double side(int t, const ClosestPoint& cp, const Vec3& p) const;
+  // true if p lies in the solid of a closed mesh (false for an open one): the
+  // side of the nearest surface point, found by a growing search.  With inward
+  // normals (a container, enclosed volume < 0) the solid is all that lies outside.
+  bool in_solid(const Vec3& p) const;
+
   // Problems that make the mesh unusable as a wall (degenerate or
   // inconsistently wound triangles, bad indices, non-finite coordinates).
   const std::vector<MeshIssue>& issues() const { return issues_; }
@@ -125,6 +144,9 @@ class TriMesh {
   Vec3 lo_, hi_;
   double mean_edge_ = 0, max_edge_ = 0, min_edge_ = 0;
   int open_edges_ = 0;
+  bool closed_ = false;
+  double volume_ = 0;
+  std::vector<Vec3> edge_normal_, vertex_normal_;  // pseudo-normals (closed meshes only)
   // uniform grid over the bounds: triangles overlapping each cell (CSR)
   Vec3 grid_lo_;
   double cell_ = 1;

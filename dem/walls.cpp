@@ -64,4 +64,9 @@ void prescribe_motion(const Wall& w, WallState& s, double t) {
   }
 }
 
+bool on_solid_side(const Wall& w, const WallState& s, const Vec3& c) {
+  if (w.kind == Wall::Kind::mesh) return w.mesh->in_solid(s.X_WB.to_body(c));
+  return touch_analytic(w, s, c).gap < 0;
+}
+
 }  // namespace augur::dem

@@ -48,6 +48,9 @@ struct Wall {
   double radius = 0;          // m
   bool inside = true;
   double extent_lo = -1e300, extent_hi = 1e300;  // axial extent measured from axis_point (m)
+  // > 0: a tube, its wall this thick about `radius` and closed by flat rims at
+  // the extent's ends, with particles on both sides (`inside` unused)
+  double thickness = 0;       // m
   // mesh
   std::shared_ptr<const TriMesh> mesh;
   // contacts whose normals lie within this angle of a nearer one's touch one smooth
@@ -134,7 +137,8 @@ struct WallTouch {
 // wall's own axis it is theta rho, the exact arc of the outermost point.
 double surface_travel(const Wall::Reach& r, const WallState& s);
 
-// Analytic walls: nearest surface point to a world point c (planes and cylinders).
+// Analytic walls: nearest surface point to a world point c (planes, cylinders, tubes);
+// gap < 0 on the wall's solid side.
 // (inline: the contact kernels inline it into each instruction-set clone, dem/isa.hpp)
 inline WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c) {
   WallTouch t;
@@ -153,15 +157,41 @@ inline WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c
   const Vec3 u = rotate(s.X_WB.q, w.axis);
   const Vec3 rel = c - a;
   const double axial = dot(rel, u);
-  if (axial < w.extent_lo || axial > w.extent_hi) {
-    t.gap = INFINITY;  // beyond the cylinder's ends
-    return t;
-  }
   const Vec3 radial = rel - axial * u;
   const double rho = norm(radial);
   Vec3 e = rho > 0 ? (1.0 / rho) * radial : Vec3{};
   if (rho == 0) {  // on the axis: any radial direction
     e = std::fabs(u.x) < 0.9 ? normalized(cross(u, Vec3{1, 0, 0})) : normalized(cross(u, Vec3{0, 1, 0}));
+  }
+  if (w.thickness > 0) {
+    // a tube: in the (radial, axial) half-plane its wall is the rectangle
+    // [radius -+ thickness/2] x [extent_lo, extent_hi]; the nearest point of it
+    const double half = 0.5 * w.thickness, dr = rho - w.radius;
+    const double er = std::fabs(dr) - half;                // > 0: off the wall radially, by er
+    const Vec3 side = dr >= 0 ? e : -1.0 * e;              // from the wall's nearer face outwards
+    const double r_face = w.radius + (dr >= 0 ? half : -half);
+    const bool upper = axial > 0.5 * w.extent_lo + 0.5 * w.extent_hi;
+    const double a_end = upper ? w.extent_hi : w.extent_lo;
+    const double ea = upper ? axial - a_end : a_end - axial;  // > 0: beyond the nearer rim, by ea
+    const Vec3 end = upper ? u : -1.0 * u;
+    if (er > 0 && ea > 0) {  // off a rim's edge
+      t.gap = std::hypot(er, ea);
+      t.n = (1.0 / t.gap) * (er * side + ea * end);
+      t.point = a + a_end * u + r_face * e;
+    } else if (ea > er) {    // off a rim (ea > 0), or in the wall nearer the rim (gap < 0)
+      t.gap = ea;
+      t.n = end;
+      t.point = a + a_end * u + rho * e;
+    } else {                 // off a face, or in the wall nearer the face
+      t.gap = er;
+      t.n = side;
+      t.point = a + axial * u + r_face * e;
+    }
+    return t;
+  }
+  if (axial < w.extent_lo || axial > w.extent_hi) {
+    t.gap = INFINITY;  // beyond the cylinder's ends
+    return t;
   }
   t.point = a + axial * u + w.radius * e;
   if (w.inside) {
@@ -173,6 +203,11 @@ inline WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c
   }
   return t;
 }
+
+// true if world point c lies on the wall's solid side, where no particle centre may be
+// (Crossing): behind a plane, beyond a cylinder's surface within its extent on the
+// side away from the particles, in the solid of a closed mesh (never for an open one)
+bool on_solid_side(const Wall& w, const WallState& s, const Vec3& c);
 
 // Pose and twist of a rotation by angle_rad about the axis through axis_point
 // (unit axis), turning at omega_rad_s (prescribed motion and coupled shafts).

@@ -480,7 +480,8 @@ MeshReport inspect(const dem::TriMesh& m, const InspectOptions& opt) {
                            " triangles wound against their neighbours: recompute normals in the CAD tool "
                            "(Meshmixer: Analysis > Inspector, MeshLab: Re-Orient all faces coherently)");
   if (rep.inward_normals)
-    rep.warnings.push_back("normals point inward (negative enclosed volume): flip all normals in the CAD tool");
+    rep.warnings.push_back("normals point inward (negative enclosed volume): as a wall this is a container, its "
+                           "particles inside and everything outside solid; for a solid body, flip all normals in the CAD tool");
   if (rep.degenerate > 0)
     rep.warnings.push_back(std::to_string(rep.degenerate) +
                            " degenerate triangles (zero area): remove them (MeshLab: Remove Zero Area Faces)");
@@ -585,6 +586,12 @@ std::string report_text(const MeshReport& r) {
        " open, " + std::to_string(r.nonmanifold_edges) + " non-manifold edges)");
   line("  normals          " + std::string(r.inconsistent_normals ? "inconsistent" : r.inward_normals ? "inward" : "consistent") +
        (watertight ? ", enclosed volume " + fmt("%.4g", r.volume_m3) + " m^3" : ""));
+  // what a wall made of it treats as solid (dem/trimesh.hpp TriMesh::closed)
+  const bool sided = watertight && r.inconsistent_normals == 0 && r.degenerate == 0;
+  line(std::string("  as a wall        ") +
+       (!sided ? "two-sided sheet (not closed): particles touch either face"
+               : r.inward_normals ? "a container: particles inside, all outside it solid"
+                                  : "a solid: particles outside it, a centre inside is lost"));
   line("  degenerate       " + std::to_string(r.degenerate) + ", duplicate " + std::to_string(r.duplicate));
   line("  bodies           " + std::to_string(r.bodies));
   if (r.particle_diameter_m > 0)

@@ -69,7 +69,8 @@ machine:
 fill:
   - name: full_trough          # the conveyor full to its axis and above, settling until the drive starts
     region: {cylinder: {base_m: [0.024, 0, 0], axis: [1, 0, 0], radius_m: 0.062, height_m: 0.44}}
-    mass_kg: 2.0
+    mass_kg: 1.6                # 2.0 before 2026-12-18, of which about 0.39 kg (296 lattice sites) lay inside the
+                                #   solid shaft, where a fill now places nothing: the same bed without them
     pattern: lattice
     lattice_jitter_m: 0.0004
     material: grains

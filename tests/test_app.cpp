@@ -155,6 +155,13 @@ TEST(ScenarioLoader, BadInputsGiveOneClearMessage) {
        R"(^case\.yaml:19: walls\[0\]\.file: 'nowhere\.stl'; expected a readable mesh or CAD file .*(does not exist|no such))"},
       {"yaml syntax", "  end_s: 0.01", "  end_s: [0.01", R"(^case\.yaml:\d+: not valid YAML)"},
       {"deep nesting", "seed: 3", "seed: " + std::string(200, '['), R"(nesting deeper than 64 levels)"},
+      // a region wholly on a wall's solid side: nothing can be placed there (issue 10 item 5)
+      {"fill behind a plane", "walls:\n",
+       "walls:\n  - {name: lid, type: plane, material: grains, point_m: [0, 0, 0.05], normal: [0, 0, 1]}\n",
+       R"(^case\.yaml:\d+: fill\[0\]\.region: .*expected a region on the particles' side of wall 'lid': every point of it lies on the wall's far side)"},
+      {"tube with inside", "walls:\n",
+       "walls:\n  - {name: t, type: cylinder, material: grains, axis_point_m: [0.01, 0.01, 0], radius_m: 0.005, thickness_m: 0.001, inside: true}\n",
+       R"(^case\.yaml:\d+: walls\[0\]\.inside: .*no 'inside' with thickness_m: a tube has particles on both sides)"},
   };
   for (const auto& c : cases) {
     const std::string msg = error_of(replace(kBase, c.from, c.to));

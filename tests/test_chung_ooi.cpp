@@ -332,6 +332,35 @@ double test8_beta(const PairSetup& s, double chi, double vn) {
   return -(p1 - p2) / (-vst);
 }
 
+// test 6's aluminium alloy sphere as sphere 1, and sphere 2 of the same material
+// with radius r2_over_r1 R1 and density_ratio times the density (coulomb_limit
+// elastic: the rigid-body reference, the gross-sliding file's header)
+PairSetup test8_setup(const Definition& d, double r2_over_r1, double density_ratio) {
+  PairSetup s;
+  s.a = d.mat;
+  s.b = d.mat;
+  s.b.density_kg_m3 = density_ratio * d.mat.density_kg_m3;
+  s.r1 = d.radius;
+  s.r2 = r2_over_r1 * d.radius;
+  s.interaction.friction = d.mu;
+  s.interaction.restitution = d.e;
+  s.contact.coulomb_limit = CoulombLimit::elastic;
+  return s;
+}
+
+// beta(chi) of a test 8 setup against chi - 1 in gross sliding, within 0.01
+void expect_gross_sliding(const PairSetup& s, double vn) {
+  const Csv gross = read_reference_csv("chung_ooi_test6_test8_gross_sliding_analytical.csv");
+  for (std::size_t row = 0; row < gross.rows.size(); ++row) {
+    if (gross.str(row, "case").find("tan(recoil)") != std::string::npos) continue;
+    const double chi = gross.num(row, "x (chi, or tan incident)");
+    const double beta = test8_beta(s, chi, vn);
+    std::printf("test 8, R2/R1 %.0f, chi %.2f: beta %.4f (gross sliding %.2f)\n", s.r2 / s.r1, chi, beta,
+                gross.num(row, "y (beta, or tan recoil)"));
+    EXPECT_NEAR(beta, gross.num(row, "y (beta, or tan recoil)"), 0.01) << chi;
+  }
+}
+
 }  // namespace
 
 // Test 6: constant normal velocity 0.2 m/s, varying spin, mu = 0.4, e = 0.5.
@@ -496,25 +525,10 @@ TEST(ChungOoi, Test7_OppositeSpinsUnchanged) {
 // and from test 6: geometry not verified).
 TEST(ChungOoi, Test8_TwoDifferentSpheresVaryingSpin) {
   const Definition d = definition(6, "aluminium alloy");
-  PairSetup s;
-  s.a = d.mat;
-  s.b = d.mat;
-  s.b.density_kg_m3 = 1000 * d.mat.density_kg_m3;
-  s.r1 = d.radius;
-  s.r2 = 5 * d.radius;
-  s.interaction.friction = d.mu;
-  s.interaction.restitution = d.e;
-  s.contact.coulomb_limit = CoulombLimit::elastic;  // the rigid-body reference (the file's header)
+  const PairSetup s = test8_setup(d, 5, 1000);
   const ImpactSetup s6 = setup_of(d);
   const double vn = 0.2;
-  const Csv gross = read_reference_csv("chung_ooi_test6_test8_gross_sliding_analytical.csv");
-  for (std::size_t row = 0; row < gross.rows.size(); ++row) {
-    if (gross.str(row, "case").find("tan(recoil)") != std::string::npos) continue;
-    const double chi = gross.num(row, "x (chi, or tan incident)");
-    const double beta = test8_beta(s, chi, vn);
-    std::printf("test 8 chi %.2f: beta %.4f (gross sliding %.2f)\n", chi, beta, gross.num(row, "y (beta, or tan recoil)"));
-    EXPECT_NEAR(beta, gross.num(row, "y (beta, or tan recoil)"), 0.01) << chi;
-  }
+  expect_gross_sliding(s, vn);
   const Csv dig = read_reference_csv("chung_ooi_test8_beta_vs_chi_digitized_kratos.csv");
   for (std::size_t row = 0; row < dig.rows.size(); ++row) {
     if (dig.str(row, "series") != "Two spheres impact (case A)") continue;
@@ -528,6 +542,29 @@ TEST(ChungOoi, Test8_TwoDifferentSpheresVaryingSpin) {
     } else if (chi <= 8) {
       EXPECT_NEAR(beta, y, 0.08) << chi;
     }
+  }
+}
+
+// Test 8 with finite R* and m* (issue 10 item 6): the same material, R2 = 2 R1
+// (m2 = 8 m1, R* = 2/3 R1, m* = 8/9 m1).  For two solid spheres the tangential
+// effective mass, 1 / (1/m1 + 1/m2 + R1^2/I1 + R2^2/I2) = m* / 3.5, has the same
+// ratio to the normal one as a sphere on a plane (m / 3.5 against m), and the
+// stiffness ratio k_t / k_n depends on the material only, so beta(chi) is the
+// test 6 curve: within 0.01 of our own test 6 over the whole curve and within
+// 0.01 of chi - 1 in gross sliding.  A wrong m*, R* or lever arm (each sphere's
+// own radius to the contact point), or sphere 2's spin left out, moves beta by
+// more than the tolerance: with sphere 2's rotational inertia left out the 3.5
+// becomes 3.22, and beta in gross sliding 0.92 chi - 1 instead of chi - 1 (0.04 off at chi = 0.5).
+TEST(ChungOoi, Test8_FiniteMassAndRadiusFollowTest6) {
+  const Definition d = definition(6, "aluminium alloy");
+  const PairSetup s = test8_setup(d, 2, 1);
+  const ImpactSetup s6 = setup_of(d);
+  const double vn = 0.2;
+  expect_gross_sliding(s, vn);
+  for (const double chi : {0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0}) {
+    const double beta = test8_beta(s, chi, vn), beta6 = test6_beta(s6, chi, vn);
+    std::printf("test 8, R2 = 2 R1, chi %.2f: beta %.4f, test 6 %.4f\n", chi, beta, beta6);
+    EXPECT_NEAR(beta, beta6, 0.01) << chi;
   }
 }
 

@@ -510,7 +510,8 @@ struct WithoutCohesion {
     const bool redefined = std::string_view(group) == "energy" &&
                            (n == "pair_normal_J" || n == "pair_tangential_J" || n == "pair_rolling_J" ||
                             n == "wall_normal_J" || n == "wall_tangential_J" || n == "wall_rolling_J");
-    if (n != "cohesion" && !redefined) w(group, name, x);
+    const bool added = std::string_view(group) == "ledger" && (n == "crossed" || n == "crossed_kg");  // walls' sides
+    if (n != "cohesion" && !redefined && !added) w(group, name, x);
   }
 };
 

@@ -11,6 +11,9 @@
 // fraction, well inside the band.  Measured on a 60^3 point grid in the
 // interior box 2 d clear of the side walls and floor and 3 d below the
 // highest sphere centre.
+//
+// The band above cannot tell mu = 0.1 from mu = 1.0; the second test holds the
+// settle case's solid fraction against LAMMPS's at three mu (below).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +21,7 @@
 #include <random>
 #include <vector>
 
+#include "bench/settle_case.hpp"
 #include "verification_helpers.hpp"
 
 using namespace augur;
@@ -94,4 +98,49 @@ TEST(Packing, PouredFrictionalSpheresSolidFraction) {
               n, ztop / d, (hi.z - lo.z) / d, phi, vmax, s.report().max_overlap_ratio);
   EXPECT_GT(phi, 0.57);
   EXPECT_LT(phi, 0.64);
+}
+
+// The settle case (bench/settle_case.hpp: spheres d = 2 mm, E 5 MPa, e 0.5, released
+// from a jittered lattice into a closed box; here 1000 of them in 20 x 20 x 40 mm) at
+// mu = 0.1, 0.5 and 1.0, against LAMMPS's solid fraction from the very same initial
+// particles (tests/reference/settle_solid_fraction_lammps_n1000.csv, made by `augur
+// bench settle`; PROVENANCE.md).  One seed's paired difference scatters by about
+// 0.7 % (chaos: the codes' round-off grows until the beds differ grain by grain;
+// -0.50 to +1.12 % at mu 0.1 and -1.22 to +0.59 % at mu 1.0 over four seeds), so the
+// test compares the means over three seeds, within 1.5 % (about 3.5 times the mean's
+// scatter).  LAMMPS's bed is 6.6 % denser at mu 0.1 than at 1.0, and 0.7 % between
+// 0.5 and 1.0: Augur's means must fall with mu the same way (0.1 > 0.5 > 1.0).
+TEST(Packing, SettleSolidFractionAgainstLammpsAcrossFriction) {
+  const Csv ref = read_reference_csv("settle_solid_fraction_lammps_n1000.csv");
+  const double mus[] = {0.1, 0.5, 1.0};
+  double augur_mean[3] = {}, lammps_mean[3] = {};
+  for (int k = 0; k < 3; ++k) {
+    int n = 0;
+    for (std::size_t row = 0; row < ref.rows.size(); ++row) {
+      if (std::fabs(ref.num(row, "friction") - mus[k]) > 1e-12) continue;
+      bench::SettleCase c;
+      c.count = 1000;
+      c.friction = mus[k];
+      c.seed = static_cast<std::uint64_t>(ref.num(row, "seed"));
+      Simulation sim(bench::settle_model(c), c.seed);
+      sim.fill(bench::settle_fill(c));
+      sim.refresh_forces();
+      sim.run(c.steps);
+      ASSERT_EQ(sim.state().particles.size(), 1000u);
+      const double phi = bench::solid_fraction(c, sim.state().particles.x);
+      std::printf("settle, 1000 spheres, mu %.1f, seed %llu: Augur %.4f, LAMMPS %.4f\n", mus[k],
+                  static_cast<unsigned long long>(c.seed), phi, ref.num(row, "phi_lammps"));
+      augur_mean[k] += phi;
+      lammps_mean[k] += ref.num(row, "phi_lammps");
+      ++n;
+    }
+    ASSERT_EQ(n, 3) << mus[k];
+    augur_mean[k] /= n;
+    lammps_mean[k] /= n;
+    std::printf("mu %.1f: mean Augur %.4f, LAMMPS %.4f (%+.2f %%)\n", mus[k], augur_mean[k], lammps_mean[k],
+                100 * (augur_mean[k] / lammps_mean[k] - 1));
+    EXPECT_NEAR(augur_mean[k] / lammps_mean[k], 1.0, 0.015) << "mu " << mus[k];
+  }
+  EXPECT_GT(augur_mean[0], augur_mean[1]);
+  EXPECT_GT(augur_mean[1], augur_mean[2]);
 }

@@ -24,9 +24,9 @@ struct ContactLaw {
   using Cohesion = CohesionT;
   static_assert(Cohesion::template kComposesWith<Normal>);
   static constexpr bool kTangentialHistory = Tangential::kHasHistory;
-  static constexpr bool kRollingHistory = Rolling::kHasHistory;
   static constexpr int kRollingSlots = Rolling::kHistorySlots;  // history moments per contact
-  static_assert(kRollingSlots <= 2 && kRollingHistory == (kRollingSlots > 0));
+  static constexpr bool kRollingHistory = kRollingSlots > 0;
+  static_assert(kRollingSlots <= 2, "the batches hold at most two rolling moments per contact");
   static constexpr int kCohesionHistory = Cohesion::kHistorySize;  // doubles per contact
   static_assert(kCohesionHistory <= 1, "the engine stores at most one double per contact for the cohesion piece");
   static constexpr bool kTension = Cohesion::kTension;  // contacts persist at negative overlap

@@ -33,8 +33,7 @@ struct RollingOut {
 
 struct NoRolling {
   static constexpr const char* kName = "none";
-  static constexpr bool kHasHistory = false;
-  static constexpr int kHistorySlots = 0;  // history moments per contact
+  static constexpr int kHistorySlots = 0;  // history moments per contact (0: no history)
   static constexpr bool kNeedsSpin = false;
   static RollingOut moment(const PairCoeffs&, const ContactKinematics&, const Vec3&, double, double, double, Vec3*) {
     return {};
@@ -132,8 +131,7 @@ inline RollingOut relative(const PairCoeffs& c, const ContactKinematics& k, cons
 // Dissipated over the step: -M_r.omega_r dt at the drift's omega_r (with the kernels' second half).
 struct CdtRolling {
   static constexpr const char* kName = "cdt";
-  static constexpr bool kHasHistory = true;  // the held moment
-  static constexpr int kHistorySlots = 1;
+  static constexpr int kHistorySlots = 1;  // the held moment
   static constexpr bool kNeedsSpin = true;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
                            double dt, Vec3* t_h) {
@@ -152,8 +150,7 @@ struct CdtRolling {
 // Static branch as cdt.
 struct EdemRvdRolling {
   static constexpr const char* kName = "edem_rvd";
-  static constexpr bool kHasHistory = true;  // the held moment
-  static constexpr int kHistorySlots = 1;
+  static constexpr int kHistorySlots = 1;  // the held moment
   static constexpr bool kNeedsSpin = true;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
                            double dt, Vec3* t_h) {
@@ -183,8 +180,7 @@ struct EdemRvdRolling {
 // Dissipated: -(tau_i.omega_i + tau_j.omega_j) dt less the held moments' stored energy's change.
 struct EdemStandardRolling {
   static constexpr const char* kName = "edem_standard";
-  static constexpr bool kHasHistory = true;  // the held moments of i and of j
-  static constexpr int kHistorySlots = 2;    // t_h[0] i's, t_h[1] j's (a wall's stays 0)
+  static constexpr int kHistorySlots = 2;  // the held moments: t_h[0] i's, t_h[1] j's (a wall's stays 0)
   static constexpr bool kNeedsSpin = true;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3& f_t, double f_load, double,
                            double dt, Vec3* t_h) {
@@ -217,8 +213,7 @@ struct EdemStandardRolling {
 //   plastic   -M_r.omega_r dt - (U_r' - U_r)       work in not kept by the capped spring
 struct EpsdRolling {
   static constexpr const char* kName = "epsd";
-  static constexpr bool kHasHistory = true;
-  static constexpr int kHistorySlots = 1;
+  static constexpr int kHistorySlots = 1;  // the spring moment
   static constexpr bool kNeedsSpin = false;
   static RollingOut moment(const PairCoeffs& c, const ContactKinematics& k, const Vec3&, double f_n, double s_n,
                            double dt, Vec3* m_k) {
