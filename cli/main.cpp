@@ -135,6 +135,12 @@ int cmd_run(const std::vector<std::string>& args) {
   }
   std::fprintf(stderr, "augur: %s: %zu fill(s), dt = %.4g s (bound %.4g s), %.4g s simulated -> %s\n", scenario.c_str(),
                sc.fills.size(), sc.model.dt_s, sc.step_bound.bound_s, sc.end_s, opt.out_dir.c_str());
+  for (const augur::dem::Wall& w : sc.model.walls)  // walls have a side (docs/scenario_format.md)
+    if (w.kind == augur::dem::Wall::Kind::mesh && w.mesh->closed() && w.mesh->enclosed_volume_m3() < 0)
+      std::fprintf(stderr,
+                   "augur: note: wall '%s' is a closed mesh whose normals point inward: a container, its particles "
+                   "inside and all outside it solid (for a solid body, flip its normals in the CAD tool)\n",
+                   w.name.c_str());
   return augur::app::run_scenario(sc, opt);
 }
 

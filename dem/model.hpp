@@ -173,9 +173,9 @@ struct Workspace {
     std::vector<WallLoad> wall_loads;
     std::int64_t pair_contacts = 0, wall_contacts = 0;
     double max_overlap_ratio = 0;
-    double dissipated_J[6] = {};
+    double dissipated_J[6] = {};      // this step: pair normal, tangential, rolling; wall normal, tangential, rolling
     // particles whose centre this step is on a wall's solid side (Crossing); removed after the step
-    std::vector<Crossing> crossed;      // this step: pair normal, tangential, rolling; wall normal, tangential, rolling
+    std::vector<Crossing> crossed;
   };
   // Scratch of one team member (the chunk it runs uses it).
   struct Member {

@@ -308,7 +308,10 @@ void Simulation::step() {
   ws_.kick_half_dt = 0.5 * dt;  // the kernel kicks each thread's particles once their forces are summed
   forces_(model_, state_, ws_, report_);
   ws_.kick_half_dt = 0;
-  remove_crossed();  // (the next step rebuilds the lists)
+  // particles found on a wall's solid side go; the rest get their forces again at
+  // once, so that the state between steps (energies, checkpoints, a coupled wall
+  // moved before the next step) has valid lists, as after any step
+  if (remove_crossed()) refresh_forces();
 }
 
 double Simulation::particle_mass_kg() const {

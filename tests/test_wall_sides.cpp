@@ -300,3 +300,25 @@ TEST(WallSides, AFillPlacesNothingInAClosedMeshsSolid) {
   for (std::size_t i = 0; i < P.size(); ++i) inside += max_abs(P.x[i]) < kH ? 1 : 0;
   EXPECT_EQ(inside, 0);
 }
+
+// After a step in which a particle crossed, the state is whole, as after any
+// step: lists valid, so the elastic energy the series records (and a coupled
+// wall's next move) sees the remaining contacts.  Two overlapping spheres on a
+// floor and a third behind it, far away: after one step the pair's elastic
+// energy equals that of the same pair stepped without the third.
+TEST(WallSides, AfterACrossingTheStateIsWholeForTheNextStep) {
+  const Wall floor = Wall::plane("floor", {0, 0, 0}, {0, 0, 1}, 0);
+  auto pair_only = [&](bool with_crossing) {
+    Simulation sim(one_wall_model(floor), 1);
+    sim.add_particle(0, kR, {0, 0, 2 * kR});
+    sim.add_particle(0, kR, {1.9 * kR, 0, 2 * kR});
+    if (with_crossing) sim.add_particle(0, kR, {0.1, 0, -0.3 * kR});
+    sim.step();
+    EXPECT_EQ(sim.state().particles.size(), 2u);
+    EXPECT_TRUE(sim.state().lists_valid) << (with_crossing ? "with" : "without") << " the crossing";
+    return sim.energies().elastic_J;
+  };
+  const double without = pair_only(false), with = pair_only(true);
+  ASSERT_GT(without, 0);
+  EXPECT_NEAR(with, without, 1e-12 * without);
+}
