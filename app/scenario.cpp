@@ -1490,7 +1490,14 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     in.size = read_size(o);
     in.velocity_m_s = o.vec3("velocity_m_s", {});
     in.velocity_jitter_m_s = o.num("velocity_jitter_m_s", 0.0, "a speed >= 0 (m/s)", non_negative);
-    note_size(in.size, in.material, in.velocity_m_s, in.velocity_jitter_m_s);
+    in.fall_from_top = o.boolean("fall_from_top", false);
+    double fall_m_s = 0;  // the most a fall from the region's top adds (its bounding box's diagonal)
+    if (in.fall_from_top) {
+      Vec3 lo, hi;
+      in.region.bounds(lo, hi);
+      fall_m_s = std::sqrt(2 * augur::norm(m.gravity_m_s2) * augur::norm(hi - lo));
+    }
+    note_size(in.size, in.material, in.velocity_m_s, in.velocity_jitter_m_s + fall_m_s / std::sqrt(3.0));
     o.finish();
     m.inlets.push_back(std::move(in));
   }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/pour_case.hpp"
 #include "bench/screw_case.hpp"
 
 namespace augur::bench {
@@ -16,6 +17,16 @@ namespace augur::bench {
 // 2-thread speed-up.  args are the options after "settle".
 // Returns 0 on success, 2 for bad arguments, 1 on failure (e.g. lmp missing).
 int settle_command(const std::vector<std::string>& args);
+
+// `augur bench pour [options]`: the poured measuring cylinder (bench/pour_case.hpp)
+// in Augur and in LAMMPS from the very same pour, per seed: bulk density and
+// interior solid fraction.  Returns 0 (within 1 %), 3 (they differ), 1 or 2.
+int pour_command(const std::vector<std::string>& args);
+// Augur's side of the pour: the final positions
+std::vector<Vec3> run_augur_pour(const PourCase& c, const std::vector<PouredParticle>& pour);
+// the same pour by Augur's own inlet (dem::Inlet) in the pour region at the case's rate:
+// velocity_m_s the case's pour speed, with or without fall_from_top
+std::vector<Vec3> run_augur_inlet(const PourCase& c, bool fall_from_top);
 
 // `augur bench screw [options]`: the moving-mesh case (bench/screw_case.hpp)
 // in Augur and in LIGGGHTS in one invocation: particle-steps per second, the

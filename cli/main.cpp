@@ -90,6 +90,9 @@ cases:
            --coupling SCENARIO adds the drive-train coupling overhead (augur bench screw --help)
   perlite  the perlite screw conveyor (~10 000 spheres, coupled drive train, output) in Augur and in
            LIGGGHTS on the same case (augur bench perlite --help)
+  pour     a 1 dm3 measuring cylinder filled by pouring, Augur and LAMMPS from the very same pour
+           (particles, places, velocities, insertion steps): bulk density and interior solid
+           fraction over three seeds (augur bench pour --help)
   threads  a scenario with 1 and 2 threads, as the machine is and with a core busy with another
            process: 2 threads must never be slower than one (augur bench threads --help)
 )";
@@ -221,6 +224,7 @@ int cmd_bench(const std::vector<std::string>& a) {
   }
   if (a[0] == "settle") return augur::bench::settle_command(std::vector<std::string>(a.begin() + 1, a.end()));
   if (a[0] == "screw") return augur::bench::screw_command(std::vector<std::string>(a.begin() + 1, a.end()));
+  if (a[0] == "pour") return augur::bench::pour_command(std::vector<std::string>(a.begin() + 1, a.end()));
   if (a[0] == "threads") return augur::bench::threads_command(std::vector<std::string>(a.begin() + 1, a.end()));
   if (a[0] == "perlite") return augur::bench::perlite_command(std::vector<std::string>(a.begin() + 1, a.end()));
   throw ArgsError("unknown benchmark '" + a[0] + "' (see augur bench --help)");

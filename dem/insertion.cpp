@@ -252,6 +252,23 @@ void Simulation::fill(const Fill& spec) {
   }
 }
 
+// An inlet particle's velocity at c: v, or with fall_from_top its component along
+// gravity as after a fall from the region's top (the bounding box's highest corner)
+Vec3 Simulation::inlet_velocity(const Inlet& in, const Vec3& c, const Vec3& v) const {
+  const Vec3& g = model_.gravity_m_s2;
+  const double gn = norm(g);
+  if (!in.fall_from_top || gn == 0.0) return v;
+  const Vec3 down = (1.0 / gn) * g;
+  Vec3 lo, hi;
+  in.region.bounds(lo, hi);
+  double top = -1e300;  // the highest point's height, -down . x
+  for (int k = 0; k < 8; ++k)
+    top = std::max(top, -dot(down, Vec3{k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z}));
+  const double h = std::max(0.0, top + dot(down, c));
+  const double vg = dot(v, down);
+  return v + (std::sqrt(vg * vg + 2.0 * gn * h) - vg) * down;
+}
+
 void Simulation::feed_inlets() {
   MassLedger& M = state_.ledger;
   const double dt = model_.dt_s, t = state_.time_s;
@@ -289,7 +306,7 @@ void Simulation::feed_inlets() {
         const Vec3 c = in.region.sample(state_.rng, 0.5 * d);
         if (!in.region.contains(c, 0.5 * d) || hash.overlaps(c, 0.5 * d) || !clear_of_walls(model_, state_, c, 0.5 * d))
           continue;
-        add_particle(in.material, 0.5 * d, c, jittered(state_.rng, in.velocity_m_s, in.velocity_jitter_m_s));
+        add_particle(in.material, 0.5 * d, c, inlet_velocity(in, c, jittered(state_.rng, in.velocity_m_s, in.velocity_jitter_m_s)));
         hash.add(c, 0.5 * d);
         ok = true;
       }

@@ -55,6 +55,11 @@ struct Inlet {
   SizeDistribution size;
   Vec3 velocity_m_s;
   double velocity_jitter_m_s = 0;
+  // each particle's velocity along gravity raised to what it would have reached falling
+  // from the region's top: v_g' = sqrt(v_g^2 + 2 |g| h), h its depth below the top (the
+  // region's bounding box), as LAMMPS's fix pour inserts; off, every particle starts at
+  // velocity_m_s wherever in the region it appears
+  bool fall_from_top = false;
 };
 
 // Particles whose centre enters the region are removed and counted as discharged.

@@ -87,6 +87,7 @@ class Simulation {
   void remove_sinks(int leaving);
   bool remove_crossed();
   void feed_inlets();
+  Vec3 inlet_velocity(const Inlet& in, const Vec3& c, const Vec3& v) const;
   void rebuild_lists();
   double largest_radius() const;
   double wall_displacement_bound() const;

@@ -209,3 +209,39 @@ TEST(Insertion, ABlockedInletDeliversItsSizeDistribution) {
   EXPECT_NEAR(d.mean(), 0.5 * (in.size.min_m + in.size.max_m), 4 * d.se_mean());
   EXPECT_NEAR(d.mean_volume(), in.size.mean_volume(), 4 * d.se_volume());
 }
+
+// fall_from_top (dem::Inlet): each particle starts at the speed of a fall from the region's
+// top, as LAMMPS's fix pour inserts, so that every particle of the stream, wherever it
+// appeared, keeps v_z^2 = v_z0^2 + 2 g (z_top - z) in free fall (up to the half kick between
+// the step's stored velocity and position); the horizontal velocity stays as given.  Without it, particles
+// placed low in the region fall slower than that.
+TEST(Insertion, AnInletFallingFromTheTopPoursAsFixPour) {
+  for (bool fall : {true, false}) {
+    Model m = box_model();
+    m.domain.hi.z = 2.0;
+    Inlet in;
+    in.name = "pour";
+    in.region = Region::box({0.005, 0.005, 1.90}, {0.035, 0.035, 1.98});
+    in.mass_rate_kg_s = 0.05;
+    in.size = wide_uniform();
+    in.velocity_m_s = {0.1, 0, -0.3};
+    in.fall_from_top = fall;
+    m.inlets.push_back(in);
+    Simulation sim(m, 3);
+    sim.run(5000);  // 0.1 s: the first particles have fallen 0.08 m, none has landed
+    const Particles& P = sim.state().particles;
+    ASSERT_GT(P.size(), 20u);
+    double worst = 0, slow = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (fall) EXPECT_EQ(P.v[i].x, 0.1) << "no collision in the stream";  // (without, the fast ones hit the slow)
+      const double vz = -std::sqrt(0.09 + 2 * 9.81 * (1.98 - P.x[i].z));
+      worst = std::max(worst, std::fabs(P.v[i].z - vz));
+      slow = std::max(slow, 1 - P.v[i].z / vz);
+    }
+    std::printf("fall_from_top %d: %zu particles, worst |v_z - stream| %.3g m/s, slowest %.2f below the stream\n", fall,
+                P.size(), worst, slow);
+    // the step's velocity and position are half a kick apart: g dt / 2 = 1e-4 m/s
+    if (fall) EXPECT_LT(worst, 9.81 * m.dt_s) << "fall_from_top";
+    else EXPECT_GT(slow, 0.3) << "without fall_from_top a particle placed low starts at -0.3 m/s";
+  }
+}

@@ -21,6 +21,8 @@
 #include <random>
 #include <vector>
 
+#include "bench/bench.hpp"
+#include "bench/pour_case.hpp"
 #include "bench/settle_case.hpp"
 #include "verification_helpers.hpp"
 
@@ -143,4 +145,34 @@ TEST(Packing, SettleSolidFractionAgainstLammpsAcrossFriction) {
   }
   EXPECT_GT(augur_mean[0], augur_mean[1]);
   EXPECT_GT(augur_mean[1], augur_mean[2]);
+}
+
+// Issue 10 item 4: the poured measuring cylinder (bench/pour_case.hpp: 1400 spheres d = 10 mm,
+// rho 200 kg/m3, E 5 MPa, nu 0.25, e 0.5, mu 0.5, mu_r 0.3, poured as LAMMPS's fix pour
+// inserts into 1 dm3) against LAMMPS from the very same pour, seeds 11-13
+// (tests/reference/pour_lammps_n1400.csv, `augur bench pour`).  The goal is agreement within
+// 1 % on the bulk density (strike-off at the rim) and on the interior solid fraction; measured
+// on the three-seed means -0.49 % and -0.62 % (single seeds: -0.27 to -0.79 % and -0.18 to
+// -0.87 %; without rolling friction +0.27 % and +0.50 %: the rest is EPSD's spring against
+// LAMMPS's sds matched at one load).  A wrong restitution, friction or wall would move the
+// bed by more: mu 0.1 against 0.5 moves the settled bed by 6 %, the insertion speed alone
+// (Augur's inlet with and without fall_from_top, `augur bench pour`) by 2 %.
+TEST(Packing, PourAgainstLammps) {
+  const Csv ref = read_reference_csv("pour_lammps_n1400.csv");
+  ASSERT_EQ(ref.rows.size(), 3u);
+  double rho_a = 0, rho_l = 0, phi_a = 0, phi_l = 0;
+  for (std::size_t row = 0; row < ref.rows.size(); ++row) {
+    bench::PourCase c;
+    c.seed = static_cast<std::uint64_t>(ref.num(row, "seed"));
+    const bench::PourBed b = bench::measure_pour(c, bench::run_augur_pour(c, bench::pour_particles(c)));
+    EXPECT_EQ(b.in_cylinder, c.count) << "nothing leaves the cylinder";
+    std::printf("pour, seed %llu: bulk density Augur %.2f, LAMMPS %.2f kg/m3; interior phi Augur %.4f, LAMMPS %.4f\n",
+                static_cast<unsigned long long>(c.seed), b.bulk_density_kg_m3, ref.num(row, "bulk_density_lammps_kg_m3"),
+                b.interior_solid_fraction, ref.num(row, "phi_interior_lammps"));
+    rho_a += b.bulk_density_kg_m3 / 3, phi_a += b.interior_solid_fraction / 3;
+    rho_l += ref.num(row, "bulk_density_lammps_kg_m3") / 3, phi_l += ref.num(row, "phi_interior_lammps") / 3;
+  }
+  std::printf("means: bulk density %+.2f %%, interior phi %+.2f %%\n", 100 * (rho_a / rho_l - 1), 100 * (phi_a / phi_l - 1));
+  EXPECT_NEAR(rho_a / rho_l, 1.0, 0.01);
+  EXPECT_NEAR(phi_a / phi_l, 1.0, 0.01);
 }

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -271,6 +272,78 @@ TEST(SizeCommand, ShortRunChoosesTheSmallestMotorAndReportsItsStart) {
   const auto circuit = augur::machine::fit_induction_nameplate(np).circuit;
   const double I_lr = augur::machine::induction_at_slip(circuit, augur::machine::rated_supply(circuit), 1.0).current_A;
   EXPECT_NEAR(j["startup"]["peak_current_A"].as<double>(), I_lr, 0.02 * I_lr);
+  fs::remove_all(d);
+}
+
+}  // namespace
+
+namespace {
+
+// The load decides the motor: a catalogue of small motors (4 to 80 W, the 0.37 kW row's
+// ratios, current and inertia scaled with power) and the shortened conveyor with two beds.
+// The heavier bed needs more torque at the shaft, so a larger motor; each chosen motor
+// meets the three rules on the requirement size.json reports, recomputed here from the
+// catalogue row, and the next smaller motor fails one.  A torque wrong by 70x either way
+// would choose the smallest motor for both beds or none.
+TEST(SizeCommand, TheLoadDecidesTheMotor) {
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur", src = AUGUR_SOURCE_DIR;
+  const fs::path d = scratch() / "load";
+  fs::create_directories(d);
+  const std::vector<double> watts{4, 6, 9, 12, 18, 25, 37, 55, 80};
+  {
+    std::ofstream f(d / "small.csv");
+    f << kHeader;
+    for (double p : watts) {
+      const double s = p / 370.0;
+      f << p / 1000 << ",4,56,400,50,1380,0.773,0.70," << 0.987 * s << ",2.2,1.87,2.5,4.2," << 0.0012 * std::pow(s, 1.2)
+        << "\n";
+    }
+  }
+  struct Choice {
+    YAML::Node j;
+    double power_W = 0;
+  };
+  auto size = [&](double mass_kg) {
+    const fs::path o = d / ("bed" + std::to_string(static_cast<int>(mass_kg * 10)));
+    const std::string cmd = "cd " + src + " && " + augur + " size scenarios/screw_startup_dol.yaml --quiet" +
+                            " --catalogue " + (d / "small.csv").string() +
+                            " --set time.end_s=0.3 --set fill[0].mass_kg=" + std::to_string(mass_kg) +
+                            " --set machine.drive.start_s=0.05 --out " + o.string() + " >" + (d / "out.txt").string() +
+                            " 2>&1";
+    const int s = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(s) && WEXITSTATUS(s) == 0) << slurp(d / "out.txt");
+    Choice c;
+    c.j = YAML::LoadFile((o / "size.json").string());
+    c.power_W = 1000 * c.j["chosen"]["power_kW"].as<double>();
+    return c;
+  };
+  const Choice light = size(0.5), heavy = size(1.6);
+  const YAML::Node rl = light.j["requirement"], rh = heavy.j["requirement"];
+  EXPECT_GT(rh["mean_torque_Nm"].as<double>(), 1.5 * rl["mean_torque_Nm"].as<double>());
+  // (the breakaway is the same for both here: with the drive started at 0.05 s the screw's
+  // own acceleration under the ideal speed source sets it, before the bed has settled)
+  EXPECT_GT(heavy.power_W, light.power_W);
+  EXPECT_GT(light.power_W, watts.front());  // not the smallest by default
+  EXPECT_LT(heavy.power_W, watts.back());
+  const SizeRules rules;
+  for (const Choice* c : {&light, &heavy}) {
+    const YAML::Node r = c->j["requirement"], ch = c->j["chosen"];
+    const double i = ch["gear_ratio"].as<double>(), eta = ch["gear_efficiency"].as<double>();
+    // rated torque of a catalogue row at power P (W): P / omega_N
+    auto tn = [](double p) { return p / (1380 * 2 * std::numbers::pi / 60); };
+    auto passes = [&](double p) {
+      const double TN = tn(p) * i * eta;
+      return rules.service_factor * r["mean_torque_Nm"].as<double>() <= TN &&
+             1.87 * TN >= rules.start_margin * r["breakaway_torque_Nm"].as<double>() &&
+             2.5 * TN >= rules.breakdown_margin * r["peak_torque_Nm"].as<double>();
+    };
+    EXPECT_TRUE(passes(c->power_W)) << c->power_W << " W";
+    const auto it = std::find(watts.begin(), watts.end(), std::round(c->power_W));
+    ASSERT_NE(it, watts.end()) << c->power_W;
+    if (it != watts.begin()) {
+      EXPECT_FALSE(passes(*(it - 1))) << *(it - 1) << " W";
+    }
+  }
   fs::remove_all(d);
 }
 

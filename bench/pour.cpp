@@ -1,0 +1,422 @@
+// `augur bench pour`: the poured measuring cylinder (bench/pour_case.hpp) in
+// Augur and in LAMMPS, side by side, for one or more seeds.
+//
+//   1. the pour is drawn once per seed: every particle, where and when it
+//      appears and how fast it falls (as LAMMPS's `fix pour` would insert it)
+//   2. Augur inserts those particles at those steps (Simulation::add_particle)
+//   3. LAMMPS (`lmp`, pair granular) creates the same particles at the same
+//      steps (`create_atoms single` and `set` between `run` commands)
+//   4. both beds measured by bench::measure_pour: bulk density by strike-off
+//      at the rim, the interior solid fraction away from walls and top
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/bench.hpp"
+#include "bench/common.hpp"
+#include "bench/pour_case.hpp"
+#include "dem/simulation.hpp"
+
+namespace augur::bench {
+
+namespace {
+
+struct Options {
+  PourCase c;
+  std::vector<std::uint64_t> seeds{11, 12, 13};
+  bool skip_lammps = false;
+  bool skip_inlet = false;
+  std::string lmp = "lmp";
+  std::string keep_dir, out;
+};
+
+const char* kHelp =
+    "usage: augur bench pour [options]\n"
+    "\n"
+    "A 1 dm^3 measuring cylinder (R 54.2 mm, rim at 108.4 mm) filled by pouring, in Augur and in LAMMPS\n"
+    "(pair granular) from the very same pour: 1400 spheres d = 10 mm, rho 200 kg/m3, E 5 MPa, nu 0.25,\n"
+    "e 0.5, mu 0.5, mu_r 0.3 (Augur epsd, LAMMPS rolling sds with the same spring at the bed's typical\n"
+    "load, no rolling dashpot in either), inserted as LAMMPS's fix pour inserts them: batches in a\n"
+    "cylinder R 35 mm between 250 and 300 mm, one every time a particle takes to fall through it, each\n"
+    "particle falling at the speed it would have from the region's top, 0.1 kg/s; dt 25 us; 0.6 s to\n"
+    "settle after the last batch.  Prints the bulk density (strike-off at the rim) and the interior solid\n"
+    "fraction of both codes per seed and their means; then the same pour by Augur's own inlet in the same\n"
+    "region at the same rate (inlets: in a scenario), with its particles starting at the pour speed and\n"
+    "with fall_from_top (each at the speed of a fall from the region's top, as fix pour inserts).\n"
+    "\n"
+    "options:\n"
+    "  --seeds A,B,..       seeds of the pour (11,12,13)\n"
+    "  --friction MU        sliding friction, particle-particle and particle-wall (0.5)\n"
+    "  --rolling-friction M rolling friction mu_r (0.3; 0: none in either code)\n"
+    "  --diameter M         particle diameter (0.01)\n"
+    "  --count N            particles poured (1400)\n"
+    "  --coulomb-limit L    Augur's cap on the sliding friction: total (as LAMMPS; the default here) or elastic\n"
+    "  --rate KG_S          mass rate of the pour (0.1)\n"
+    "  --pour-height M      the pour region's bottom above the floor (0.25; the region stays 0.05 m tall)\n"
+    "  --skip-lammps        Augur only\n"
+    "  --skip-inlet         no runs of Augur's own inlet\n"
+    "  --lmp PATH           the LAMMPS binary (lmp)\n"
+    "  --keep DIR           write the LAMMPS input, log and dump of each seed into DIR/seed-S and keep them\n"
+    "  --out FILE.md        also write the tables as Markdown\n"
+    "  --help               this text\n"
+    "\n"
+    "exit status: 0 the mean interior solid fractions agree within 1 %; 3 the runs completed and they do\n"
+    "not (the line saying DIFFER); 1 a run failed; 2 bad options.\n";
+
+int parse(const std::vector<std::string>& args, Options& o) {
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    auto value = [&](std::string& out) {
+      if (k + 1 >= args.size()) {
+        std::fprintf(stderr, "augur bench pour: %s needs a value\n", a.c_str());
+        return false;
+      }
+      out = args[++k];
+      return true;
+    };
+    auto number = [&](double& out, double lo, double hi) {
+      std::string s;
+      if (!value(s)) return false;
+      if (!parse_number(s, out) || !(out >= lo && out <= hi)) {
+        std::fprintf(stderr, "augur bench pour: %s wants a number in [%g, %g], not '%s'\n", a.c_str(), lo, hi, s.c_str());
+        return false;
+      }
+      return true;
+    };
+    std::string s;
+    std::int64_t v = 0;
+    if (a == "--help" || a == "-h") return -1;
+    if (a == "--friction") { if (!number(o.c.friction, 0, 10)) return 2; }
+    else if (a == "--rolling-friction") { if (!number(o.c.rolling_friction, 0, 10)) return 2; }
+    else if (a == "--diameter") { if (!number(o.c.diameter_m, 1e-3, 0.03)) return 2; }
+    else if (a == "--rate") { if (!number(o.c.mass_rate_kg_s, 1e-3, 10)) return 2; }
+    else if (a == "--pour-height") {
+      const double h = o.c.pour_hi_m - o.c.pour_lo_m;
+      if (!number(o.c.pour_lo_m, 0.12, 10)) return 2;
+      o.c.pour_hi_m = o.c.pour_lo_m + h;
+    }
+    else if (a == "--count") {
+      if (!value(s)) return 2;
+      if (!parse_int(s, v) || v < 1) {
+        std::fprintf(stderr, "augur bench pour: --count wants a positive integer, not '%s'\n", s.c_str());
+        return 2;
+      }
+      o.c.count = v;
+    } else if (a == "--seeds") {
+      if (!value(s)) return 2;
+      o.seeds.clear();
+      std::stringstream ss(s);
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        if (!parse_int(item, v) || v < 1) {
+          std::fprintf(stderr, "augur bench pour: --seeds wants positive integers separated by commas, not '%s'\n",
+                       s.c_str());
+          return 2;
+        }
+        o.seeds.push_back(static_cast<std::uint64_t>(v));
+      }
+      if (o.seeds.empty()) {
+        std::fprintf(stderr, "augur bench pour: --seeds wants at least one seed\n");
+        return 2;
+      }
+    }
+    else if (a == "--skip-lammps") o.skip_lammps = true;
+    else if (a == "--skip-inlet") o.skip_inlet = true;
+    else if (a == "--coulomb-limit") {
+      if (!value(s)) return 2;
+      if (s == "total") o.c.coulomb_limit = dem::CoulombLimit::total;
+      else if (s == "elastic") o.c.coulomb_limit = dem::CoulombLimit::elastic;
+      else {
+        std::fprintf(stderr, "augur bench pour: --coulomb-limit wants total or elastic, not '%s'\n", s.c_str());
+        return 2;
+      }
+    }
+    else if (a == "--lmp") { if (!value(o.lmp)) return 2; }
+    else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
+    else if (a == "--out") { if (!value(o.out)) return 2; }
+    else {
+      std::fprintf(stderr, "augur bench pour: unknown option '%s' (--help lists them)\n", a.c_str());
+      return 2;
+    }
+  }
+  return 0;
+}
+
+struct CodeRun {
+  bool ok = false;
+  std::string error;
+  PourBed bed;
+  double wall_s = 0;
+};
+
+// ---- LAMMPS ----
+
+// The traps of this build (shared/reference/peers.md), as in bench settle:
+//   damping tsuji: input e' = 0.3666516 gives the effective e = 0.5 of Augur's (EDEM's) damping
+//   fix wall/gran hertz/material takes E*_wall = E/(2(1-nu)): give it E/(1+nu)
+//   fix wall/gran tangential mindlin NULL is wrong: give 8 G* explicitly
+//   tangential damping: Augur c_t = c_n sqrt(4 G*/E*); LAMMPS c_t = x_gamma_t c_n
+std::string lammps_input(const PourCase& c, const std::vector<PouredParticle>& pour) {
+  constexpr double kTsujiInput = 0.3666516;
+  const double E = c.youngs_modulus_Pa, nu = c.poisson_ratio;
+  const double e_star = E / (2 * (1 - nu * nu));
+  const double g_star = E / (4 * (2 - nu) * (1 + nu));
+  const double x_gamma_t = std::sqrt(4 * g_star / e_star);
+  const double R = c.cylinder_radius_m, d = c.diameter_m;
+  std::ostringstream rolling;
+  rolling.precision(10);
+  if (c.rolling_friction > 0) rolling << " rolling sds " << c.lammps_k_roll_N_m() << " 0.0 " << c.rolling_friction;
+  std::ostringstream s;
+  s.precision(17);
+  s << "# pour benchmark, generated by augur bench pour\n"
+    << "units si\natom_style sphere\nboundary f f f\natom_modify map array\nnewton off\ncomm_modify vel yes\n"
+    << "region box block " << -R - d << " " << R + d << " " << -R - d << " " << R + d << " " << -d << " "
+    << c.pour_hi_m + d << " units box\ncreate_box 1 box\n"
+    << "neighbor " << c.skin_m << " bin\nneigh_modify delay 0 every 1 check yes\n"
+    << "pair_style granular\n"
+    << "pair_coeff * * hertz/material " << E << " " << kTsujiInput << " " << nu << " tangential mindlin NULL "
+    << x_gamma_t << " " << c.friction << rolling.str() << " damping tsuji\n";
+  const std::string wall = "granular hertz/material " + std::to_string(E / (1 + nu)) + " " + std::to_string(kTsujiInput) +
+                           " " + std::to_string(nu) + " tangential mindlin " + std::to_string(8 * g_star) + " " +
+                           std::to_string(x_gamma_t) + " " + std::to_string(c.friction) + rolling.str() + " damping tsuji";
+  s << "fix floor all wall/gran " << wall << " zplane 0.0 NULL\n"
+    << "fix cylinder all wall/gran " << wall << " zcylinder " << R << "\n"
+    << "fix integ all nve/sphere\n"
+    << "fix grav all gravity 9.81 vector 0 0 -1\n"
+    << "timestep " << c.dt_s << "\nthermo 10000\n";
+  std::int64_t now = 0;
+  for (std::size_t k = 0; k < pour.size();) {
+    if (pour[k].step > now) {
+      s << "run " << pour[k].step - now << "\n";
+      now = pour[k].step;
+    }
+    const std::size_t first = k;
+    for (; k < pour.size() && pour[k].step == now; ++k)
+      s << "create_atoms 1 single " << pour[k].x.x << " " << pour[k].x.y << " " << pour[k].x.z << " units box\n";
+    s << "set atom " << first + 1 << "*" << k << " diameter " << d << " density " << c.density_kg_m3 << "\n";
+    for (std::size_t q = first; q < k; ++q)
+      s << "set atom " << q + 1 << " vx " << pour[q].v.x << " vy " << pour[q].v.y << " vz " << pour[q].v.z << "\n";
+  }
+  s << "run " << pour_steps(c, pour) - now << "\n"
+    << "write_dump all custom final.dump id x y z modify sort id\n";
+  return s.str();
+}
+
+CodeRun run_lammps(const PourCase& c, const std::vector<PouredParticle>& pour, const Options& o) {
+  CodeRun r;
+  namespace fs = std::filesystem;
+  fs::path dir;
+  bool temp = false;
+  if (!o.keep_dir.empty()) {
+    dir = fs::path(o.keep_dir) / ("seed-" + std::to_string(c.seed));
+    fs::create_directories(dir);
+  } else {
+    std::string tmpl = (fs::temp_directory_path() / "augur-pour-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) {
+      r.error = "cannot create a temporary directory";
+      return r;
+    }
+    dir = tmpl;
+    temp = true;
+  }
+  if (std::fabs(c.restitution - 0.5) > 1e-12) {
+    r.error = "the LAMMPS tsuji input is calibrated for e = 0.5 only";
+    return r;
+  }
+  std::ofstream((dir / "in.pour").string()) << lammps_input(c, pour);
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 " + o.lmp +
+                          " -in in.pour -log log.lammps -screen none > /dev/null 2>&1";
+  const auto t0 = Clock::now();
+  const int rc = std::system(cmd.c_str());
+  r.wall_s = seconds_since(t0);
+  std::ifstream log((dir / "log.lammps").string());
+  std::string line, last_error;
+  while (std::getline(log, line))
+    if (line.rfind("ERROR", 0) == 0) last_error = line;
+  std::ifstream dump((dir / "final.dump").string());
+  std::vector<Vec3> x;
+  bool atoms = false;
+  while (std::getline(dump, line)) {
+    if (line.rfind("ITEM: ATOMS", 0) == 0) { atoms = true; continue; }
+    if (!atoms) continue;
+    long long id = 0;
+    Vec3 p;
+    if (std::sscanf(line.c_str(), "%lld %lf %lf %lf", &id, &p.x, &p.y, &p.z) == 4) x.push_back(p);
+  }
+  if (rc != 0 || x.empty()) {
+    r.error = "lmp failed (exit " + std::to_string(rc) + ")" + (last_error.empty() ? "" : ": " + last_error) +
+              "; see " + (dir / "log.lammps").string() + (temp ? " (--keep DIR keeps it)" : "");
+    return r;
+  }
+  r.bed = measure_pour(c, x);
+  r.ok = true;
+  if (temp) fs::remove_all(dir);
+  return r;
+}
+
+}  // namespace
+
+// ---- Augur ----
+
+std::vector<Vec3> run_augur_pour(const PourCase& c, const std::vector<PouredParticle>& pour) {
+  dem::Simulation sim(pour_model(c), c.seed);
+  sim.set_threads(1);
+  std::int64_t now = 0;
+  for (std::size_t k = 0; k < pour.size();) {
+    sim.run(pour[k].step - now);
+    now = pour[k].step;
+    for (; k < pour.size() && pour[k].step == now; ++k) sim.add_particle(0, 0.5 * c.diameter_m, pour[k].x, pour[k].v);
+    sim.refresh_forces();
+  }
+  sim.run(pour_steps(c, pour) - now);
+  return sim.state().particles.x;
+}
+
+std::vector<Vec3> run_augur_inlet(const PourCase& c, bool fall_from_top) {
+  dem::Model m = pour_model(c);
+  dem::Inlet in;
+  in.name = "pour";
+  in.region = dem::Region::cylinder({0, 0, c.pour_lo_m}, {0, 0, 1}, c.pour_radius_m, c.pour_hi_m - c.pour_lo_m);
+  in.mass_rate_kg_s = c.mass_rate_kg_s;
+  in.total_mass_kg = (static_cast<double>(c.count) - 0.5) * c.particle_mass_kg();
+  in.size.kind = dem::SizeDistribution::Kind::fixed;
+  in.size.diameter_m = c.diameter_m;
+  in.velocity_m_s = {0, 0, -c.pour_speed_m_s};
+  in.fall_from_top = fall_from_top;
+  m.inlets.push_back(in);
+  dem::Simulation sim(std::move(m), c.seed);
+  sim.set_threads(1);
+  // as long as the pour takes to run out, plus the same settling time
+  sim.run(std::llround((in.total_mass_kg / c.mass_rate_kg_s + c.settle_s) / c.dt_s));
+  return sim.state().particles.x;
+}
+
+int pour_command(const std::vector<std::string>& args) {
+  Options o;
+  const int pr = parse(args, o);
+  if (pr == -1) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (pr != 0) return 2;
+  if (!o.skip_lammps && !program_available(o.lmp)) {
+    std::fprintf(stderr, "augur bench pour: LAMMPS ('%s') not found; install it (Debian: apt-get install lammps), "
+                         "give --lmp PATH, or run with --skip-lammps\n", o.lmp.c_str());
+    return 1;
+  }
+  std::ostringstream md;
+  auto out = [&](const std::string& s) {
+    std::fputs(s.c_str(), stdout);
+    std::fflush(stdout);
+    md << s;
+  };
+  const PourCase& c0 = o.c;
+  out("## pour: " + std::to_string(c0.count) + " spheres d " + fmt("%.3g", c0.diameter_m * 1e3) + " mm into a " +
+      fmt("%.4g", c0.cylinder_volume_m3() * 1e3) + " dm3 cylinder, mu " + fmt("%.3g", c0.friction) + ", mu_r " +
+      fmt("%.3g", c0.rolling_friction) + ", Augur's Coulomb cap " + dem::coulomb_limit_name(c0.coulomb_limit) +
+      (c0.rolling_friction > 0 ? " (Augur epsd; LAMMPS sds, k_roll " +
+      fmt("%.4g", c0.lammps_k_roll_N_m()) + " N/m)" : "") + ", " + fmt("%.3g", c0.mass_rate_kg_s) +
+      " kg/s from " + fmt("%.3g", c0.pour_lo_m) + "-" + fmt("%.3g", c0.pour_hi_m) + " m, dt " + fmt("%.3g", c0.dt_s * 1e6) + " us\n" + machine_line() + "\n\n");
+  out("| seed | Augur bulk kg/m3 | LAMMPS bulk kg/m3 | Augur interior phi | LAMMPS interior phi | interior difference | Augur s | LAMMPS s |\n"
+      "|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  double a_rho = 0, l_rho = 0, a_phi = 0, l_phi = 0;
+  for (std::uint64_t seed : o.seeds) {
+    PourCase c = o.c;
+    c.seed = seed;
+    CodeRun a, l;
+    try {
+      const std::vector<PouredParticle> pour = pour_particles(c);
+      const auto t0 = Clock::now();
+      a.bed = measure_pour(c, run_augur_pour(c, pour));
+      a.wall_s = seconds_since(t0);
+      a.ok = true;
+      if (!o.skip_lammps) l = run_lammps(c, pour, o);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "augur bench pour: %s\n", e.what());
+      return 1;
+    }
+    if (!o.skip_lammps && !l.ok) {
+      std::fprintf(stderr, "augur bench pour: %s\n", l.error.c_str());
+      return 1;
+    }
+    a_rho += a.bed.bulk_density_kg_m3, a_phi += a.bed.interior_solid_fraction;
+    l_rho += l.bed.bulk_density_kg_m3, l_phi += l.bed.interior_solid_fraction;
+    const std::string dash = "-";
+    out("| " + std::to_string(seed) + " | " + fmt("%.1f", a.bed.bulk_density_kg_m3) + " | " +
+        (l.ok ? fmt("%.1f", l.bed.bulk_density_kg_m3) : dash) + " | " + fmt("%.4f", a.bed.interior_solid_fraction) +
+        " | " + (l.ok ? fmt("%.4f", l.bed.interior_solid_fraction) : dash) + " | " +
+        (l.ok ? fmt("%+.2f %%", 100 * (a.bed.interior_solid_fraction / l.bed.interior_solid_fraction - 1)) : dash) +
+        " | " + fmt("%.1f", a.wall_s) + " | " + (l.ok ? fmt("%.1f", l.wall_s) : dash) + " |\n");
+  }
+  // Augur's own inlet on the same pour region and rate
+  struct InletRow {
+    PourBed plain, fall;
+  };
+  std::vector<InletRow> inlet;
+  if (!o.skip_inlet) {
+    for (std::uint64_t seed : o.seeds) {
+      PourCase c = o.c;
+      c.seed = seed;
+      try {
+        inlet.push_back({measure_pour(c, run_augur_inlet(c, false)), measure_pour(c, run_augur_inlet(c, true))});
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "augur bench pour: %s\n", e.what());
+        return 1;
+      }
+    }
+  }
+  const double n = static_cast<double>(o.seeds.size());
+  a_rho /= n, a_phi /= n, l_rho /= n, l_phi /= n;
+  bool missed = false;
+  if (!o.skip_lammps) {
+    out("| mean | " + fmt("%.1f", a_rho) + " | " + fmt("%.1f", l_rho) + " | " + fmt("%.4f", a_phi) + " | " +
+        fmt("%.4f", l_phi) + " | " + fmt("%+.2f %%", 100 * (a_phi / l_phi - 1)) + " | | |\n");
+    const double dphi = std::fabs(a_phi / l_phi - 1);
+    missed = !(dphi <= 0.01);
+    out("\nmean interior solid fractions " + std::string(missed ? "DIFFER" : "agree") + " within 1 %: " +
+        fmt("%.2f %%", 100 * dphi) + "; bulk densities " + fmt("%+.2f %%", 100 * (a_rho / l_rho - 1)) + "\n");
+  } else {
+    out("| mean | " + fmt("%.1f", a_rho) + " | - | " + fmt("%.4f", a_phi) + " | - | - | | |\n");
+  }
+  if (!inlet.empty()) {
+    out("\nthe same pour by Augur's inlet (same region, rate and seeds; its own places and batches):\n\n"
+        "| seed | at the pour speed: bulk kg/m3 | interior phi | fall_from_top: bulk kg/m3 | interior phi |\n"
+        "|---:|---:|---:|---:|---:|\n");
+    InletRow mean;
+    for (std::size_t k = 0; k < inlet.size(); ++k) {
+      const InletRow& r = inlet[k];
+      out("| " + std::to_string(o.seeds[k]) + " | " + fmt("%.1f", r.plain.bulk_density_kg_m3) + " | " +
+          fmt("%.4f", r.plain.interior_solid_fraction) + " | " + fmt("%.1f", r.fall.bulk_density_kg_m3) + " | " +
+          fmt("%.4f", r.fall.interior_solid_fraction) + " |\n");
+      mean.plain.bulk_density_kg_m3 += r.plain.bulk_density_kg_m3 / n;
+      mean.plain.interior_solid_fraction += r.plain.interior_solid_fraction / n;
+      mean.fall.bulk_density_kg_m3 += r.fall.bulk_density_kg_m3 / n;
+      mean.fall.interior_solid_fraction += r.fall.interior_solid_fraction / n;
+    }
+    out("| mean | " + fmt("%.1f", mean.plain.bulk_density_kg_m3) + " | " + fmt("%.4f", mean.plain.interior_solid_fraction) +
+        " | " + fmt("%.1f", mean.fall.bulk_density_kg_m3) + " | " + fmt("%.4f", mean.fall.interior_solid_fraction) + " |\n");
+    if (!o.skip_lammps)
+      out("| against LAMMPS | " + fmt("%+.2f %%", 100 * (mean.plain.bulk_density_kg_m3 / l_rho - 1)) + " | " +
+          fmt("%+.2f %%", 100 * (mean.plain.interior_solid_fraction / l_phi - 1)) + " | " +
+          fmt("%+.2f %%", 100 * (mean.fall.bulk_density_kg_m3 / l_rho - 1)) + " | " +
+          fmt("%+.2f %%", 100 * (mean.fall.interior_solid_fraction / l_phi - 1)) + " |\n");
+  }
+  if (!o.out.empty()) {
+    std::ofstream f(o.out);
+    f << md.str();
+    if (!f) {
+      std::fprintf(stderr, "augur bench pour: cannot write %s\n", o.out.c_str());
+      return 1;
+    }
+  }
+  return missed ? 3 : 0;
+}
+
+}  // namespace augur::bench
