@@ -285,7 +285,7 @@ std::vector<Vec3> run_augur_inlet(const PourCase& c, bool fall_from_top) {
   in.name = "pour";
   in.region = dem::Region::cylinder({0, 0, c.pour_lo_m}, {0, 0, 1}, c.pour_radius_m, c.pour_hi_m - c.pour_lo_m);
   in.mass_rate_kg_s = c.mass_rate_kg_s;
-  in.total_mass_kg = (static_cast<double>(c.count) - 0.5) * c.particle_mass_kg();
+  in.total_mass_kg = (static_cast<double>(c.count) + 0.5) * c.particle_mass_kg();  // count particles, not one more
   in.size.kind = dem::SizeDistribution::Kind::fixed;
   in.size.diameter_m = c.diameter_m;
   in.velocity_m_s = {0, 0, -c.pour_speed_m_s};
