@@ -46,8 +46,9 @@ const char* kHelp =
     "load, no rolling dashpot in either), inserted as LAMMPS's fix pour inserts them: batches in a\n"
     "cylinder R 35 mm between 250 and 300 mm, one every time a particle takes to fall through it, each\n"
     "particle falling at the speed it would have from the region's top, 0.1 kg/s; dt 25 us; 0.6 s to\n"
-    "settle after the last batch.  Prints the bulk density (strike-off at the rim) and the interior solid\n"
-    "fraction of both codes per seed and their means; then the same pour by Augur's own inlet in the same\n"
+    "settle after the last batch.  Prints the bulk density (strike-off at the rim: the particles whose centre\n"
+    "is below it; and by volume: each sphere's part below it) and the interior solid fraction of both codes\n"
+    "per seed and their means; then the same pour by Augur's own inlet in the same\n"
     "region at the same rate (inlets: in a scenario), with its particles starting at the pour speed and\n"
     "with fall_from_top (each at the speed of a fall from the region's top, as fix pour inserts).\n"
     "\n"
@@ -67,8 +68,8 @@ const char* kHelp =
     "  --out FILE.md        also write the tables as Markdown\n"
     "  --help               this text\n"
     "\n"
-    "exit status: 0 the mean interior solid fractions agree within 1 %; 3 the runs completed and they do\n"
-    "not (the line saying DIFFER); 1 a run failed; 2 bad options.\n";
+    "exit status: 0 the mean interior solid fractions and the mean bulk densities (strike-off) agree within\n"
+    "1 %; 3 the runs completed and one does not (the line saying DIFFER); 1 a run failed; 2 bad options.\n";
 
 int parse(const std::vector<std::string>& args, Options& o) {
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -324,9 +325,9 @@ int pour_command(const std::vector<std::string>& args) {
       (c0.rolling_friction > 0 ? " (Augur epsd; LAMMPS sds, k_roll " +
       fmt("%.4g", c0.lammps_k_roll_N_m()) + " N/m)" : "") + ", " + fmt("%.3g", c0.mass_rate_kg_s) +
       " kg/s from " + fmt("%.3g", c0.pour_lo_m) + "-" + fmt("%.3g", c0.pour_hi_m) + " m, dt " + fmt("%.3g", c0.dt_s * 1e6) + " us\n" + machine_line() + "\n\n");
-  out("| seed | Augur bulk kg/m3 | LAMMPS bulk kg/m3 | Augur interior phi | LAMMPS interior phi | interior difference | Augur s | LAMMPS s |\n"
-      "|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  double a_rho = 0, l_rho = 0, a_phi = 0, l_phi = 0;
+  out("| seed | Augur bulk kg/m3 | LAMMPS bulk kg/m3 | by volume, Augur | by volume, LAMMPS | Augur interior phi | LAMMPS interior phi | interior difference | Augur s | LAMMPS s |\n"
+      "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  double a_rho = 0, l_rho = 0, a_phi = 0, l_phi = 0, a_vol = 0, l_vol = 0;
   for (std::uint64_t seed : o.seeds) {
     PourCase c = o.c;
     c.seed = seed;
@@ -348,9 +349,11 @@ int pour_command(const std::vector<std::string>& args) {
     }
     a_rho += a.bed.bulk_density_kg_m3, a_phi += a.bed.interior_solid_fraction;
     l_rho += l.bed.bulk_density_kg_m3, l_phi += l.bed.interior_solid_fraction;
+    a_vol += a.bed.bulk_density_by_volume_kg_m3, l_vol += l.bed.bulk_density_by_volume_kg_m3;
     const std::string dash = "-";
     out("| " + std::to_string(seed) + " | " + fmt("%.1f", a.bed.bulk_density_kg_m3) + " | " +
-        (l.ok ? fmt("%.1f", l.bed.bulk_density_kg_m3) : dash) + " | " + fmt("%.4f", a.bed.interior_solid_fraction) +
+        (l.ok ? fmt("%.1f", l.bed.bulk_density_kg_m3) : dash) + " | " + fmt("%.1f", a.bed.bulk_density_by_volume_kg_m3) +
+        " | " + (l.ok ? fmt("%.1f", l.bed.bulk_density_by_volume_kg_m3) : dash) + " | " + fmt("%.4f", a.bed.interior_solid_fraction) +
         " | " + (l.ok ? fmt("%.4f", l.bed.interior_solid_fraction) : dash) + " | " +
         (l.ok ? fmt("%+.2f %%", 100 * (a.bed.interior_solid_fraction / l.bed.interior_solid_fraction - 1)) : dash) +
         " | " + fmt("%.1f", a.wall_s) + " | " + (l.ok ? fmt("%.1f", l.wall_s) : dash) + " |\n");
@@ -373,17 +376,21 @@ int pour_command(const std::vector<std::string>& args) {
     }
   }
   const double n = static_cast<double>(o.seeds.size());
-  a_rho /= n, a_phi /= n, l_rho /= n, l_phi /= n;
+  a_rho /= n, a_phi /= n, l_rho /= n, l_phi /= n, a_vol /= n, l_vol /= n;
   bool missed = false;
   if (!o.skip_lammps) {
-    out("| mean | " + fmt("%.1f", a_rho) + " | " + fmt("%.1f", l_rho) + " | " + fmt("%.4f", a_phi) + " | " +
-        fmt("%.4f", l_phi) + " | " + fmt("%+.2f %%", 100 * (a_phi / l_phi - 1)) + " | | |\n");
-    const double dphi = std::fabs(a_phi / l_phi - 1);
-    missed = !(dphi <= 0.01);
-    out("\nmean interior solid fractions " + std::string(missed ? "DIFFER" : "agree") + " within 1 %: " +
-        fmt("%.2f %%", 100 * dphi) + "; bulk densities " + fmt("%+.2f %%", 100 * (a_rho / l_rho - 1)) + "\n");
+    out("| mean | " + fmt("%.1f", a_rho) + " | " + fmt("%.1f", l_rho) + " | " + fmt("%.1f", a_vol) + " | " +
+        fmt("%.1f", l_vol) + " | " + fmt("%.4f", a_phi) + " | " + fmt("%.4f", l_phi) + " | " +
+        fmt("%+.2f %%", 100 * (a_phi / l_phi - 1)) + " | | |\n");
+    const double dphi = std::fabs(a_phi / l_phi - 1), drho = std::fabs(a_rho / l_rho - 1);
+    missed = !(dphi <= 0.01) || !(drho <= 0.01);  // a NaN misses too
+    out("\nmean interior solid fractions " + std::string(dphi <= 0.01 ? "agree" : "DIFFER") + " within 1 %: " +
+        fmt("%+.2f %%", 100 * (a_phi / l_phi - 1)) + "; bulk densities (strike-off) " +
+        std::string(drho <= 0.01 ? "agree" : "DIFFER") + " within 1 %: " + fmt("%+.2f %%", 100 * (a_rho / l_rho - 1)) +
+        " (by volume " + fmt("%+.2f %%", 100 * (a_vol / l_vol - 1)) + ")\n");
   } else {
-    out("| mean | " + fmt("%.1f", a_rho) + " | - | " + fmt("%.4f", a_phi) + " | - | - | | |\n");
+    out("| mean | " + fmt("%.1f", a_rho) + " | - | " + fmt("%.1f", a_vol) + " | - | " + fmt("%.4f", a_phi) +
+        " | - | - | | |\n");
   }
   if (!inlet.empty()) {
     out("\nthe same pour by Augur's inlet (same region, rate and seeds; its own places and batches):\n\n"

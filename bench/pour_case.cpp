@@ -100,12 +100,16 @@ dem::Model pour_model(const PourCase& c) {
 PourBed measure_pour(const PourCase& c, const std::vector<Vec3>& x) {
   PourBed b;
   const double d = c.diameter_m, r = 0.5 * d, R = c.cylinder_radius_m;
+  double below_m3 = 0;  // sphere volume below the rim
   for (const Vec3& p : x) {
     const bool inside = p.x * p.x + p.y * p.y <= R * R && p.z >= 0;
     b.in_cylinder += inside;
     b.below_rim += inside && p.z < c.rim_height_m;
+    const double h = std::clamp(c.rim_height_m - (p.z - r), 0.0, d);  // the cap's height below the rim
+    below_m3 += inside ? std::numbers::pi * h * h * (3 * r - h) / 3 : 0.0;
   }
   b.bulk_density_kg_m3 = static_cast<double>(b.below_rim) * c.particle_mass_kg() / c.cylinder_volume_m3();
+  b.bulk_density_by_volume_kg_m3 = c.density_kg_m3 * below_m3 / c.cylinder_volume_m3();
   b.bulk_solid_fraction = b.bulk_density_kg_m3 / c.density_kg_m3;
   // interior: sample points against the spheres binned in cells of side d
   auto key = [&](const Vec3& p) {

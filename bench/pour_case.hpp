@@ -65,12 +65,16 @@ std::int64_t pour_steps(const PourCase& c, const std::vector<PouredParticle>& po
 dem::Model pour_model(const PourCase& c);
 
 // What the bed is, measured the same way for every code:
-//   bulk density    the mass whose centres lie below the rim over the cylinder's volume
+//   bulk density    the mass whose centres lie below the rim over the cylinder's volume (a
+//                   strike-off: a particle whose centre is above the rim is swept off)
+//   by volume       the mass inside the cylinder's volume, each sphere's part below the rim
+//                   (the solid in the filled space; no particle counts whole or not at all)
 //   interior        the solid fraction away from the walls and the top: of a regular grid
 //                   of points (1/10 d apart) within r < R - 2d and 2d < z < rim - 2d, the
 //                   fraction inside a sphere
 struct PourBed {
   double bulk_density_kg_m3 = 0;
+  double bulk_density_by_volume_kg_m3 = 0;
   double bulk_solid_fraction = 0;
   double interior_solid_fraction = 0;
   std::int64_t below_rim = 0, in_cylinder = 0;
