@@ -233,7 +233,9 @@ TEST(Insertion, AnInletFallingFromTheTopPoursAsFixPour) {
     ASSERT_GT(P.size(), 20u);
     double worst = 0, slow = 0;
     for (std::size_t i = 0; i < P.size(); ++i) {
-      if (fall) EXPECT_EQ(P.v[i].x, 0.1) << "no collision in the stream";  // (without, the fast ones hit the slow)
+      if (fall) {
+        EXPECT_EQ(P.v[i].x, 0.1) << "no collision in the stream";  // (without, the fast ones hit the slow)
+      }
       const double vz = -std::sqrt(0.09 + 2 * 9.81 * (1.98 - P.x[i].z));
       worst = std::max(worst, std::fabs(P.v[i].z - vz));
       slow = std::max(slow, 1 - P.v[i].z / vz);
@@ -241,7 +243,10 @@ TEST(Insertion, AnInletFallingFromTheTopPoursAsFixPour) {
     std::printf("fall_from_top %d: %zu particles, worst |v_z - stream| %.3g m/s, slowest %.2f below the stream\n", fall,
                 P.size(), worst, slow);
     // the step's velocity and position are half a kick apart: g dt / 2 = 1e-4 m/s
-    if (fall) EXPECT_LT(worst, 9.81 * m.dt_s) << "fall_from_top";
-    else EXPECT_GT(slow, 0.3) << "without fall_from_top a particle placed low starts at -0.3 m/s";
+    if (fall) {
+      EXPECT_LT(worst, 9.81 * m.dt_s) << "fall_from_top";
+    } else {
+      EXPECT_GT(slow, 0.3) << "without fall_from_top a particle placed low starts at -0.3 m/s";
+    }
   }
 }
