@@ -384,9 +384,9 @@ int pour_command(const std::vector<std::string>& args) {
         fmt("%+.2f %%", 100 * (a_phi / l_phi - 1)) + " | | |\n");
     const double dphi = std::fabs(a_phi / l_phi - 1), drho = std::fabs(a_rho / l_rho - 1);
     missed = !(dphi <= 0.01) || !(drho <= 0.01);  // a NaN misses too
-    out("\nmean interior solid fractions " + std::string(dphi <= 0.01 ? "agree" : "DIFFER") + " within 1 %: " +
-        fmt("%+.2f %%", 100 * (a_phi / l_phi - 1)) + "; bulk densities (strike-off) " +
-        std::string(drho <= 0.01 ? "agree" : "DIFFER") + " within 1 %: " + fmt("%+.2f %%", 100 * (a_rho / l_rho - 1)) +
+    auto verdict = [](double d) { return std::string(d <= 0.01 ? "agree within 1 %: " : "DIFFER by more than 1 %: "); };
+    out("\nmean interior solid fractions " + verdict(dphi) + fmt("%+.2f %%", 100 * (a_phi / l_phi - 1)) +
+        "; bulk densities (strike-off) " + verdict(drho) + fmt("%+.2f %%", 100 * (a_rho / l_rho - 1)) +
         " (by volume " + fmt("%+.2f %%", 100 * (a_vol / l_vol - 1)) + ")\n");
   } else {
     out("| mean | " + fmt("%.1f", a_rho) + " | - | " + fmt("%.1f", a_vol) + " | - | " + fmt("%.4f", a_phi) +

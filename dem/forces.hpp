@@ -40,6 +40,7 @@ struct WallBatch {
   double vx[kSize], vy[kSize], vz[kSize], wx[kSize], wy[kSize], wz[kSize];  // contact-point velocity, spin, relative to the wall
   double owx[kSize], owy[kSize], owz[kSize];      // the particle's own spin (with rolling resistance only)
   double m[kSize], inv_m[kSize], r[kSize], arm[kSize];
+  double r_eff[kSize];                           // R* (wall_contact_radius: R for flat walls)
   double cx[kSize], cy[kSize], cz[kSize];        // centre (image): the torque about the wall's moment point
   Vec3 xi[kSize], m_roll[2 * kSize];             // history, copied in and out (m_roll: kRollingSlots per contact)
   double coh[kSize];                             // the cohesion piece's history (kCohesionHistory <= 1)
@@ -71,7 +72,7 @@ void evaluate_walls(WallBatch& __restrict bt, double dt) {
     k.w_rel = {bt.wx[c], bt.wy[c], bt.wz[c]};
     k.m_eff = bt.m[c];
     k.inv_m_eff = bt.inv_m[c];
-    k.r_eff = bt.r[c];
+    k.r_eff = bt.r_eff[c];
     if constexpr (Law::kNeedsInertia) k.i_eff = 1.4 * bt.m[c] * bt.r[c] * bt.r[c];
     if constexpr (Law::kHasRolling) {
       k.w_i = {bt.owx[c], bt.owy[c], bt.owz[c]};
@@ -184,6 +185,7 @@ inline void wall_contact(const Model& model, State& st, const Workspace& ws, Wor
   bt.wx[q] = w_rel.x, bt.wy[q] = w_rel.y, bt.wz[q] = w_rel.z;
   if constexpr (Law::kHasRolling) bt.owx[q] = P.omega[i].x, bt.owy[q] = P.omega[i].y, bt.owz[q] = P.omega[i].z;
   bt.m[q] = P.mass[i], bt.inv_m[q] = P.inv_mass[i], bt.r[q] = R, bt.arm[q] = arm;
+  bt.r_eff[q] = wall_contact_radius(R, touch.curvature_1_m);
   bt.cx[q] = c.x, bt.cy[q] = c.y, bt.cz[q] = c.z;
   if constexpr (Law::kTangentialHistory) bt.xi[q] = L.xi[entry];
   if constexpr (Law::kRollingHistory)
@@ -794,17 +796,18 @@ double contact_energy(const Model& model, const State& st, const Workspace& ws) 
       const Wall& w = model.walls[code & kIndexMask];
       const WallState& ws_w = st.walls[code & kIndexMask];
       const Vec3 c = P.x[i] + ws.image_shift[code >> kImageShift];
-      double gap;
+      double gap, kappa = 0;
       if (w.kind == Wall::Kind::mesh) {
         const int t = W.feature[k];
         const Vec3 c_B = ws_w.X_WB.to_body(c);
         gap = std::sqrt(closest_point_on_triangle(c_B, w.mesh->vertex(t, 0), w.mesh->vertex(t, 1), w.mesh->vertex(t, 2)).dist2);
       } else {
-        gap = touch_analytic(w, ws_w, c).gap;
+        const WallTouch t = touch_analytic(w, ws_w, c);
+        gap = t.gap, kappa = t.curvature_1_m;
       }
       if (gap >= P.radius[i] && !(Law::kTension && W.cohesion[k] > 0.0)) continue;
       const PairCoeffs& pc = model.materials.pair(P.material[i], w.material);
-      u += Law::energy(pc, P.radius[i], 0.0, P.radius[i] - gap, W.xi.empty() ? nullptr : &W.xi[k],
+      u += Law::energy(pc, wall_contact_radius(P.radius[i], kappa), 0.0, P.radius[i] - gap, W.xi.empty() ? nullptr : &W.xi[k],
                        W.m_roll.empty() ? nullptr : &W.m_roll[Law::kRollingSlots * k]);
     }
   }
@@ -812,7 +815,7 @@ double contact_energy(const Model& model, const State& st, const Workspace& ws) 
 }
 
 // How far beyond touching a contact of the law may hold in tension (m), for
-// particles up to r_max: the largest over the pairs of materials (R* <= r_max).
+// contacts of R* up to r_max: the largest over the pairs of materials.
 template <class Law>
 double contact_reach(const MaterialTable& t, double r_max) {
   double reach = 0;

@@ -79,7 +79,7 @@ void Simulation::rebuild_lists() {
     }
   }
   // the candidates' margin beyond touching: the skin, plus the law's reach in tension
-  ws_.contact_reach_m = contact_reach_(model_.materials, rmax);
+  ws_.contact_reach_m = contact_reach_(model_.materials, largest_contact_radius(model_.walls, rmax));
   const double skin = model_.skin_m + ws_.contact_reach_m;
   Grid g;
   double h = 2 * rmax + skin;

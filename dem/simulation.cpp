@@ -21,7 +21,7 @@ Simulation::Simulation(Model model, std::uint64_t seed) : model_(std::move(model
   cohesion_history_ = k.cohesion_history;
   contact_reach_ = k.contact_reach;
   if (model_.skin_m <= 0) model_.skin_m = 0.4 * model_.max_radius_m;
-  ws_.contact_reach_m = contact_reach_(model_.materials, model_.max_radius_m);
+  ws_.contact_reach_m = contact_reach_(model_.materials, largest_contact_radius(model_.walls, model_.max_radius_m));
   state_.rng.reseed(seed);
   state_.walls.resize(model_.walls.size());
   for (std::size_t w = 0; w < model_.walls.size(); ++w) {
@@ -344,7 +344,7 @@ void Simulation::restore(State s) {
   if (state_.walls.size() != model_.walls.size() || state_.energy.wall_work_J.size() != model_.walls.size() ||
       state_.ledger.crossed_kg.size() != model_.walls.size())
     throw std::invalid_argument("checkpoint has a different number of walls");
-  ws_.contact_reach_m = contact_reach_(model_.materials, largest_radius());
+  ws_.contact_reach_m = contact_reach_(model_.materials, largest_contact_radius(model_.walls, largest_radius()));
   partition_threads();
 }
 

@@ -7,6 +7,8 @@
 // coordinates at the start.  Motion moves the frame (pose X_WB, twist).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -126,7 +128,33 @@ struct WallTouch {
   Vec3 point;      // contact point on the wall surface
   Vec3 n;          // unit normal, wall -> sphere centre
   double gap = 0;  // distance from the surface to the centre (m); overlap = radius - gap
+  // the wall's curvature across the contact, seen from the sphere (1/m): +1/r inside a
+  // cylinder of radius r (concave), -1/r outside one (convex), 0 for planes, rims and meshes
+  double curvature_1_m = 0;
 };
+
+// R* of a sphere of radius R touching a wall of curvature kappa in one direction
+// (WallTouch::curvature_1_m): Hertz's equivalent radius sqrt(R'_1 R'_2) of the relative
+// radii R'_1 = 1/(1/R - kappa), R'_2 = R (Johnson, Contact Mechanics, 1985, 4.2; the
+// ellipticity's correction to the load is 0.3 % at R kappa = 1/4), R for a flat wall.
+// LAMMPS's zcylinder takes the mean curvature instead, 1/R* = 1/R - kappa/2 (0.2 % below
+// this at R kappa = 0.15).  A sphere as wide as the bore (R kappa >= 1) is held at 1000 R.
+inline double wall_contact_radius(double R, double kappa) {
+  const double s = 1.0 - R * kappa;
+  return s > 1e-6 ? R / std::sqrt(s) : 1e3 * R;
+}
+
+// The largest R* of a sphere of radius up to r_max, pairs (R* <= r_max/2) and walls: a drum's
+// or a tube's bore raises it above r_max (the contact law's reach in tension grows with R*)
+inline double largest_contact_radius(const std::vector<Wall>& walls, double r_max) {
+  double r = r_max;
+  for (const Wall& w : walls) {
+    if (w.kind != Wall::Kind::cylinder || !(w.inside || w.thickness > 0)) continue;
+    const double bore = w.thickness > 0 ? w.radius - 0.5 * w.thickness : w.radius;
+    if (bore > 0) r = std::max(r, wall_contact_radius(r_max, 1.0 / bore));
+  }
+  return r;
+}
 
 // Upper bound on how far any surface point of a wall moved from its pose at
 // the last list build (X_WB_build) to now, for any rigid motion:
@@ -186,6 +214,7 @@ inline WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c
       t.gap = er;
       t.n = side;
       t.point = a + axial * u + r_face * e;
+      t.curvature_1_m = (dr >= 0 ? -1.0 : 1.0) / r_face;  // the outer face is convex, the bore concave
     }
     return t;
   }
@@ -197,9 +226,11 @@ inline WallTouch touch_analytic(const Wall& w, const WallState& s, const Vec3& c
   if (w.inside) {
     t.gap = w.radius - rho;
     t.n = -e;
+    t.curvature_1_m = 1.0 / w.radius;
   } else {
     t.gap = rho - w.radius;
     t.n = e;
+    t.curvature_1_m = -1.0 / w.radius;
   }
   return t;
 }

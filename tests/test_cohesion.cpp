@@ -578,8 +578,10 @@ inline std::uint64_t legacy_case_hash(const char* cohesion) {
 
 TEST(CohesionNone, LeavesTheStateHashAsItWas) {
   // main 85bbb87 hashed this case, the six tally terms included, to 0x259d9aec6a742ee8;
-  // without them the build of main before the tally's net-kick half (e6f3bd6) and this code both give:
-  constexpr std::uint64_t kBefore = 0x7acd35823a3ef46fULL;
+  // without them the build of main before the tally's net-kick half (e6f3bd6) gave
+  // 0x7acd35823a3ef46f; since the drum's contacts take its curvature into R* (dem/walls.hpp
+  // wall_contact_radius, stop 20) the case, and this code with and without `cohesion: none`, give:
+  constexpr std::uint64_t kBefore = 0xddd0077bc2902a58ULL;
   EXPECT_EQ(legacy_case_hash(nullptr), kBefore);
   EXPECT_EQ(legacy_case_hash("none"), kBefore);
 }

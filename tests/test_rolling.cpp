@@ -81,12 +81,13 @@ struct Fit {
 // of a sphere rolling without slip against a rolling torque mu_r F_n L:
 //   v = w g,  m a = F_t,  I dw/dt = -F_t g - mu_r F_n L   =>   a = mu_r g L g / (I/m + g^2)
 // with g the centre-to-contact distance: (5/7) mu_r g for L = g = R.
-double static_gap(double theta) {
+// r_eff: the contact's R* (R on a flat wall; wall_contact_radius on a curved one)
+double static_gap(double theta, double r_eff = kR) {
   Model m;
   m.materials.add(Material{"glass", kE, kNu, kRho});
   m.materials.add(rigid_material());
   const double E_star = m.materials.pair(0, 1).E_star, mass = sphere_mass(kRho, kR);
-  return kR - std::pow(mass * kG * std::cos(theta) / (4.0 / 3.0 * E_star * std::sqrt(kR)), 2.0 / 3.0);
+  return kR - std::pow(mass * kG * std::cos(theta) / (4.0 / 3.0 * E_star * std::sqrt(r_eff)), 2.0 / 3.0);
 }
 double rolling_deceleration(const std::string& law, double mu_r, double theta) {
   const double g = static_gap(theta), arm = law == "edem_standard" ? g : kR;  // cdt, edem_rvd: R* = R
@@ -445,7 +446,8 @@ TEST(Rolling, RollingTorqueOnWallsIsAStatedChoice) {
 //   <F_t> = m g <sin theta>,   <F_t> g_c = mu_r L <F_n>,   <F_n> = m g <cos theta> + m <rho theta'^2>
 //     =>  <sin theta> = mu_r (L / g_c) (<cos theta> + <rho theta'^2> / g)
 // with g_c = R - delta the centre-to-contact distance, rho the centre's distance from the axis
-// and L the law's arm (R for cdt, edem_rvd and epsd against a wall; g_c for edem_standard); at
+// and L the law's arm (R* for cdt, edem_rvd and epsd: the concave contact's equivalent radius
+// R / sqrt(1 - R/R_d) = 1.054 R, dem/walls.hpp wall_contact_radius; g_c for edem_standard); at
 // rest tan(theta) = mu_r L / g_c, and the swing's centripetal load lifts the mean angle 0.6 %
 // above it.  The mean spin is w_d R_d / g_c: the wall's surface velocity at the contact point
 // (w_d R_d; taken at the centre's radius R_d - R it would be 10 % less).  Checked: the spin
@@ -476,7 +478,10 @@ TEST(Rolling, TurningDrumCarriesASphereToTanThetaEqualToMuR) {
     drum.motion.axis = {0, 1, 0};
     drum.motion.omega_rad_s = wd;
     m.walls.push_back(drum);
-    const double g_c = static_gap(0);  // the static overlap under m g (a flat wall's, R* = R)
+    // the drum's R* (Hertz's equivalent radius of the concave contact, dem/walls.hpp) and the
+    // static gap under m g with it
+    const double r_star = wall_contact_radius(kR, 1 / Rd);
+    const double g_c = static_gap(0, r_star);
     Simulation s(m, 1);
     s.add_particle(0, kR, {0, 0, -(Rd - g_c)});
     s.run(static_cast<std::int64_t>(1.0 / dt));
@@ -513,7 +518,7 @@ TEST(Rolling, TurningDrumCarriesASphereToTanThetaEqualToMuR) {
     }
     const double nw = static_cast<double>(last - first);
     sin_m /= nw, cos_m /= nw, cen /= nw;
-    const double L = std::string(law) == "edem_standard" ? g_c : kR;
+    const double L = std::string(law) == "edem_standard" ? g_c : r_star;  // the arm: R_i, or R* (cdt, rvd, epsd)
     const double balance = rolling ? mu_r * L / g_c * (cos_m + cen / kG) : 0.0;
     const double theta_ref = rolling ? std::atan(mu_r * L / g_c) : 0.0, spin_ref = wd * Rd / g_c;
     std::printf("drum, rolling %-13s: theta %.4f deg (at rest %.4f; swing %.2f to %.2f), <sin> %.6f (balance %.6f, "
