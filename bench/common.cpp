@@ -3,6 +3,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -14,6 +16,112 @@
 #include "dem/isa.hpp"
 
 namespace augur::bench {
+
+bool ArgReader::bad(const std::string& wants, const std::string& got) const {
+  std::fprintf(stderr, "%s: %s wants %s, not '%s'\n", command_.c_str(), option().c_str(), wants.c_str(), got.c_str());
+  return false;
+}
+
+bool ArgReader::next() {
+  if (k_ >= args_.size()) return false;
+  option_ = args_[k_++];
+  return true;
+}
+
+bool ArgReader::text(std::string& out) {
+  if (k_ >= args_.size()) {
+    std::fprintf(stderr, "%s: %s needs a value\n", command_.c_str(), option().c_str());
+    return false;
+  }
+  out = args_[k_++];
+  return true;
+}
+
+bool ArgReader::integer(std::int64_t& out, std::int64_t lo, std::int64_t hi) {
+  std::string s;
+  if (!text(s)) return false;
+  std::int64_t v = 0;
+  if (!parse_int(s, v) || v < lo || v > hi)
+    return bad(hi == std::numeric_limits<std::int64_t>::max()
+                   ? "an integer >= " + std::to_string(lo)
+                   : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+               s);
+  out = v;
+  return true;
+}
+
+bool ArgReader::integer(int& out, std::int64_t lo, std::int64_t hi) {
+  std::int64_t v = 0;
+  if (!integer(v, lo, hi)) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
+bool ArgReader::seed(std::uint64_t& out) {
+  std::int64_t v = 0;
+  if (!integer(v, 0)) return false;
+  out = static_cast<std::uint64_t>(v);
+  return true;
+}
+
+bool ArgReader::number(double& out, double lo, double hi) {
+  std::string s;
+  if (!text(s)) return false;
+  double v = 0;
+  if (!parse_number(s, v) || !(v >= lo && v <= hi)) return bad("a number in [" + fmt("%g", lo) + ", " + fmt("%g", hi) + "]", s);
+  out = v;
+  return true;
+}
+
+bool ArgReader::positive(double& out) {
+  std::string s;
+  if (!text(s)) return false;
+  double v = 0;
+  if (!parse_number(s, v) || !(v > 0 && std::isfinite(v))) return bad("a positive number", s);
+  out = v;
+  return true;
+}
+
+bool ArgReader::integers(std::vector<std::int64_t>& out, std::int64_t lo, const char* none) {
+  std::string s;
+  if (!text(s)) return false;
+  if (none && s == none) {
+    out.clear();
+    return true;
+  }
+  std::vector<std::int64_t> r;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::int64_t v = 0;
+    if (!parse_int(item, v) || v < lo) break;
+    r.push_back(v);
+  }
+  if (r.empty() || r.size() != static_cast<std::size_t>(std::count(s.begin(), s.end(), ',') + 1))
+    return bad("integers >= " + std::to_string(lo) + " separated by commas" + (none ? std::string(", or ") + none : ""), s);
+  out = r;
+  return true;
+}
+
+bool ArgReader::choice(int& out, std::initializer_list<const char*> names) {
+  std::string s;
+  if (!text(s)) return false;
+  std::string list;
+  int i = 0;
+  for (const char* n : names) {
+    if (s == n) {
+      out = i;
+      return true;
+    }
+    list += (i++ ? (i == static_cast<int>(names.size()) ? " or " : ", ") : "") + std::string(n);
+  }
+  return bad(list, s);
+}
+
+int ArgReader::unknown() const {
+  std::fprintf(stderr, "%s: unknown option '%s' (--help lists them)\n", command_.c_str(), option().c_str());
+  return 2;
+}
 
 double cpu_seconds() {
   timespec t{};
@@ -109,6 +217,30 @@ WorkDir::~WorkDir() {
   if (!temp_) return;
   std::error_code ec;
   std::filesystem::remove_all(path_, ec);
+}
+
+LammpsGranular lammps_granular(double E, double nu, double e, double mu, const std::string& extra) {
+  LammpsGranular g;
+  constexpr double kTsujiInput = 0.3666516;
+  if (std::fabs(e - 0.5) > 1e-12) {
+    g.error = "the LAMMPS tsuji input is calibrated for e = 0.5 only";
+    return g;
+  }
+  const double e_star = E / (2 * (1 - nu * nu)), g_star = E / (4 * (2 - nu) * (1 + nu));
+  const double x_gamma_t = std::sqrt(4 * g_star / e_star);
+  auto law = [&](double modulus, const char* tangential) {
+    std::ostringstream s;
+    s.precision(10);
+    s << "hertz/material " << modulus << " " << kTsujiInput << " " << nu << " tangential mindlin " << tangential << " "
+      << x_gamma_t << " " << mu << extra << " damping tsuji";
+    return s.str();
+  };
+  std::ostringstream wall_mindlin;
+  wall_mindlin.precision(10);
+  wall_mindlin << 8 * g_star;
+  g.pair = law(E, "NULL");
+  g.wall = law(E / (1 + nu), wall_mindlin.str().c_str());
+  return g;
 }
 
 }  // namespace augur::bench

@@ -83,50 +83,21 @@ const char* kHelp =
     "between rounds; 1 a run failed; 2 bad options.\n";
 
 int parse(const std::vector<std::string>& args, Options& o) {
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    auto value = [&](std::string& out) {
-      if (k + 1 >= args.size()) {
-        std::fprintf(stderr, "augur bench perlite: %s needs a value\n", a.c_str());
-        return false;
-      }
-      out = args[++k];
-      return true;
-    };
-    auto number = [&](double& out) {
-      std::string s;
-      if (!value(s)) return false;
-      if (!parse_number(s, out) || !(out > 0)) {
-        std::fprintf(stderr, "augur bench perlite: %s wants a positive number, not '%s'\n", a.c_str(), s.c_str());
-        return false;
-      }
-      return true;
-    };
-    auto integer = [&](int& out) {
-      std::string s;
-      std::int64_t v = 0;
-      if (!value(s)) return false;
-      if (!parse_int(s, v) || v < 1 || v > 1024) {
-        std::fprintf(stderr, "augur bench perlite: %s wants an integer >= 1, not '%s'\n", a.c_str(), s.c_str());
-        return false;
-      }
-      out = static_cast<int>(v);
-      return true;
-    };
-    if (a == "--help" || a == "-h") return -1;
-    if (a == "--scenario") { if (!value(o.scenario)) return 2; }
-    else if (a == "--start") { if (!number(o.t0_s)) return 2; }
-    else if (a == "--end") { if (!number(o.t1_s)) return 2; }
-    else if (a == "--threads") { if (!integer(o.threads)) return 2; }
-    else if (a == "--repeat") { if (!integer(o.repeat)) return 2; }
-    else if (a == "--skip-liggghts") o.skip_liggghts = true;
-    else if (a == "--liggghts") { if (!value(o.liggghts)) return 2; }
-    else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
-    else if (a == "--out") { if (!value(o.out)) return 2; }
-    else {
-      std::fprintf(stderr, "augur bench perlite: unknown option '%s' (--help lists them)\n", a.c_str());
-      return 2;
-    }
+  ArgReader r(args, "augur bench perlite");
+  while (r.next()) {
+    if (r.help()) return -1;
+    bool ok = true;
+    if (r.is("--scenario")) ok = r.text(o.scenario);
+    else if (r.is("--start")) ok = r.positive(o.t0_s);
+    else if (r.is("--end")) ok = r.positive(o.t1_s);
+    else if (r.is("--threads")) ok = r.integer(o.threads, 1);
+    else if (r.is("--repeat")) ok = r.integer(o.repeat, 1);
+    else if (r.is("--skip-liggghts")) o.skip_liggghts = true;
+    else if (r.is("--liggghts")) ok = r.text(o.liggghts);
+    else if (r.is("--keep")) ok = r.text(o.keep_dir);
+    else if (r.is("--out")) ok = r.text(o.out);
+    else return r.unknown();
+    if (!ok) return 2;
   }
   if (!(o.t1_s > o.t0_s)) {
     std::fprintf(stderr, "augur bench perlite: --end (%g s) must be after --start (%g s)\n", o.t1_s, o.t0_s);

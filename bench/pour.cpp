@@ -72,80 +72,37 @@ const char* kHelp =
     "1 %; 3 the runs completed and one does not (the line saying DIFFER); 1 a run failed; 2 bad options.\n";
 
 int parse(const std::vector<std::string>& args, Options& o) {
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    auto value = [&](std::string& out) {
-      if (k + 1 >= args.size()) {
-        std::fprintf(stderr, "augur bench pour: %s needs a value\n", a.c_str());
-        return false;
-      }
-      out = args[++k];
-      return true;
-    };
-    auto number = [&](double& out, double lo, double hi) {
-      std::string s;
-      if (!value(s)) return false;
-      if (!parse_number(s, out) || !(out >= lo && out <= hi)) {
-        std::fprintf(stderr, "augur bench pour: %s wants a number in [%g, %g], not '%s'\n", a.c_str(), lo, hi, s.c_str());
-        return false;
-      }
-      return true;
-    };
-    std::string s;
-    std::int64_t v = 0;
-    if (a == "--help" || a == "-h") return -1;
-    if (a == "--friction") { if (!number(o.c.friction, 0, 10)) return 2; }
-    else if (a == "--rolling-friction") { if (!number(o.c.rolling_friction, 0, 10)) return 2; }
-    else if (a == "--diameter") { if (!number(o.c.diameter_m, 1e-3, 0.03)) return 2; }
-    else if (a == "--rate") { if (!number(o.c.mass_rate_kg_s, 1e-3, 10)) return 2; }
-    else if (a == "--pour-height") {
+  ArgReader r(args, "augur bench pour");
+  while (r.next()) {
+    if (r.help()) return -1;
+    bool ok = true;
+    int k = 0;
+    std::vector<std::int64_t> seeds;
+    if (r.is("--friction")) ok = r.number(o.c.friction, 0, 10);
+    else if (r.is("--rolling-friction")) ok = r.number(o.c.rolling_friction, 0, 10);
+    else if (r.is("--diameter")) ok = r.number(o.c.diameter_m, 1e-3, 0.03);
+    else if (r.is("--rate")) ok = r.number(o.c.mass_rate_kg_s, 1e-3, 10);
+    else if (r.is("--pour-height")) {  // the region keeps its height
       const double h = o.c.pour_hi_m - o.c.pour_lo_m;
-      if (!number(o.c.pour_lo_m, 0.12, 10)) return 2;
+      ok = r.number(o.c.pour_lo_m, 0.12, 10);
       o.c.pour_hi_m = o.c.pour_lo_m + h;
     }
-    else if (a == "--count") {
-      if (!value(s)) return 2;
-      if (!parse_int(s, v) || v < 1) {
-        std::fprintf(stderr, "augur bench pour: --count wants a positive integer, not '%s'\n", s.c_str());
-        return 2;
-      }
-      o.c.count = v;
-    } else if (a == "--seeds") {
-      if (!value(s)) return 2;
-      o.seeds.clear();
-      std::stringstream ss(s);
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        if (!parse_int(item, v) || v < 1) {
-          std::fprintf(stderr, "augur bench pour: --seeds wants positive integers separated by commas, not '%s'\n",
-                       s.c_str());
-          return 2;
-        }
-        o.seeds.push_back(static_cast<std::uint64_t>(v));
-      }
-      if (o.seeds.empty()) {
-        std::fprintf(stderr, "augur bench pour: --seeds wants at least one seed\n");
-        return 2;
-      }
+    else if (r.is("--count")) ok = r.integer(o.c.count, 1);
+    else if (r.is("--seeds")) {
+      ok = r.integers(seeds, 1);
+      if (ok) o.seeds.assign(seeds.begin(), seeds.end());
     }
-    else if (a == "--skip-lammps") o.skip_lammps = true;
-    else if (a == "--skip-inlet") o.skip_inlet = true;
-    else if (a == "--coulomb-limit") {
-      if (!value(s)) return 2;
-      if (s == "total") o.c.coulomb_limit = dem::CoulombLimit::total;
-      else if (s == "elastic") o.c.coulomb_limit = dem::CoulombLimit::elastic;
-      else {
-        std::fprintf(stderr, "augur bench pour: --coulomb-limit wants total or elastic, not '%s'\n", s.c_str());
-        return 2;
-      }
+    else if (r.is("--skip-lammps")) o.skip_lammps = true;
+    else if (r.is("--skip-inlet")) o.skip_inlet = true;
+    else if (r.is("--coulomb-limit")) {
+      ok = r.choice(k, {"total", "elastic"});
+      o.c.coulomb_limit = k == 0 ? dem::CoulombLimit::total : dem::CoulombLimit::elastic;
     }
-    else if (a == "--lmp") { if (!value(o.lmp)) return 2; }
-    else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
-    else if (a == "--out") { if (!value(o.out)) return 2; }
-    else {
-      std::fprintf(stderr, "augur bench pour: unknown option '%s' (--help lists them)\n", a.c_str());
-      return 2;
-    }
+    else if (r.is("--lmp")) ok = r.text(o.lmp);
+    else if (r.is("--keep")) ok = r.text(o.keep_dir);
+    else if (r.is("--out")) ok = r.text(o.out);
+    else return r.unknown();
+    if (!ok) return 2;
   }
   return 0;
 }
@@ -159,21 +116,9 @@ struct CodeRun {
 
 // ---- LAMMPS ----
 
-// The traps of this build (shared/reference/peers.md), as in bench settle:
-//   damping tsuji: input e' = 0.3666516 gives the effective e = 0.5 of Augur's (EDEM's) damping
-//   fix wall/gran hertz/material takes E*_wall = E/(2(1-nu)): give it E/(1+nu)
-//   fix wall/gran tangential mindlin NULL is wrong: give 8 G* explicitly
-//   tangential damping: Augur c_t = c_n sqrt(4 G*/E*); LAMMPS c_t = x_gamma_t c_n
-std::string lammps_input(const PourCase& c, const std::vector<PouredParticle>& pour) {
-  constexpr double kTsujiInput = 0.3666516;
-  const double E = c.youngs_modulus_Pa, nu = c.poisson_ratio;
-  const double e_star = E / (2 * (1 - nu * nu));
-  const double g_star = E / (4 * (2 - nu) * (1 + nu));
-  const double x_gamma_t = std::sqrt(4 * g_star / e_star);
+// The LAMMPS input of the pour: the particles created batch by batch between runs
+std::string lammps_input(const PourCase& c, const std::vector<PouredParticle>& pour, const LammpsGranular& g) {
   const double R = c.cylinder_radius_m, d = c.diameter_m;
-  std::ostringstream rolling;
-  rolling.precision(10);
-  if (c.rolling_friction > 0) rolling << " rolling sds " << c.lammps_k_roll_N_m() << " 0.0 " << c.rolling_friction;
   std::ostringstream s;
   s.precision(17);
   s << "# pour benchmark, generated by augur bench pour\n"
@@ -182,13 +127,9 @@ std::string lammps_input(const PourCase& c, const std::vector<PouredParticle>& p
     << c.pour_hi_m + d << " units box\ncreate_box 1 box\n"
     << "neighbor " << c.skin_m << " bin\nneigh_modify delay 0 every 1 check yes\n"
     << "pair_style granular\n"
-    << "pair_coeff * * hertz/material " << E << " " << kTsujiInput << " " << nu << " tangential mindlin NULL "
-    << x_gamma_t << " " << c.friction << rolling.str() << " damping tsuji\n";
-  const std::string wall = "granular hertz/material " + std::to_string(E / (1 + nu)) + " " + std::to_string(kTsujiInput) +
-                           " " + std::to_string(nu) + " tangential mindlin " + std::to_string(8 * g_star) + " " +
-                           std::to_string(x_gamma_t) + " " + std::to_string(c.friction) + rolling.str() + " damping tsuji";
-  s << "fix floor all wall/gran " << wall << " zplane 0.0 NULL\n"
-    << "fix cylinder all wall/gran " << wall << " zcylinder " << R << "\n"
+    << "pair_coeff * * " << g.pair << "\n"
+    << "fix floor all wall/gran granular " << g.wall << " zplane 0.0 NULL\n"
+    << "fix cylinder all wall/gran granular " << g.wall << " zcylinder " << R << "\n"
     << "fix integ all nve/sphere\n"
     << "fix grav all gravity 9.81 vector 0 0 -1\n"
     << "timestep " << c.dt_s << "\nthermo 10000\n";
@@ -212,26 +153,21 @@ std::string lammps_input(const PourCase& c, const std::vector<PouredParticle>& p
 
 CodeRun run_lammps(const PourCase& c, const std::vector<PouredParticle>& pour, const Options& o) {
   CodeRun r;
-  namespace fs = std::filesystem;
-  fs::path dir;
-  bool temp = false;
-  if (!o.keep_dir.empty()) {
-    dir = fs::path(o.keep_dir) / ("seed-" + std::to_string(c.seed));
-    fs::create_directories(dir);
-  } else {
-    std::string tmpl = (fs::temp_directory_path() / "augur-pour-XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) {
-      r.error = "cannot create a temporary directory";
-      return r;
-    }
-    dir = tmpl;
-    temp = true;
-  }
-  if (std::fabs(c.restitution - 0.5) > 1e-12) {
-    r.error = "the LAMMPS tsuji input is calibrated for e = 0.5 only";
+  std::ostringstream rolling;
+  rolling.precision(10);
+  if (c.rolling_friction > 0) rolling << " rolling sds " << c.lammps_k_roll_N_m() << " 0.0 " << c.rolling_friction;
+  const LammpsGranular g = lammps_granular(c.youngs_modulus_Pa, c.poisson_ratio, c.restitution, c.friction, rolling.str());
+  if (!g.error.empty()) {
+    r.error = g.error;
     return r;
   }
-  std::ofstream((dir / "in.pour").string()) << lammps_input(c, pour);
+  WorkDir work(o.keep_dir.empty() ? "" : o.keep_dir + "/seed-" + std::to_string(c.seed), "pour");
+  if (!work.ok()) {
+    r.error = "cannot create a working folder for LAMMPS";
+    return r;
+  }
+  const std::filesystem::path dir = work.path();
+  std::ofstream((dir / "in.pour").string()) << lammps_input(c, pour, g);
   const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 " + o.lmp +
                           " -in in.pour -log log.lammps -screen none > /dev/null 2>&1";
   const auto t0 = Clock::now();
@@ -253,12 +189,12 @@ CodeRun run_lammps(const PourCase& c, const std::vector<PouredParticle>& pour, c
   }
   if (rc != 0 || x.empty()) {
     r.error = "lmp failed (exit " + std::to_string(rc) + ")" + (last_error.empty() ? "" : ": " + last_error) +
-              "; see " + (dir / "log.lammps").string() + (temp ? " (--keep DIR keeps it)" : "");
+              "; see " + (dir / "log.lammps").string();
+    work.keep_files();
     return r;
   }
   r.bed = measure_pour(c, x);
   r.ok = true;
-  if (temp) fs::remove_all(dir);
   return r;
 }
 

@@ -5,9 +5,9 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 #include "dem/rng.hpp"
+#include "dem/sphere_hash.hpp"
 
 namespace augur::bench {
 
@@ -111,13 +111,9 @@ PourBed measure_pour(const PourCase& c, const std::vector<Vec3>& x) {
   b.bulk_density_kg_m3 = static_cast<double>(b.below_rim) * c.particle_mass_kg() / c.cylinder_volume_m3();
   b.bulk_density_by_volume_kg_m3 = c.density_kg_m3 * below_m3 / c.cylinder_volume_m3();
   b.bulk_solid_fraction = b.bulk_density_kg_m3 / c.density_kg_m3;
-  // interior: sample points against the spheres binned in cells of side d
-  auto key = [&](const Vec3& p) {
-    const auto i = [&](double v) { return static_cast<std::int64_t>(std::floor(v / d)) + (1 << 20); };
-    return (i(p.x) << 42) | (i(p.y) << 21) | i(p.z);
-  };
-  std::unordered_multimap<std::int64_t, Vec3> cells;
-  for (const Vec3& p : x) cells.emplace(key(p), p);
+  // interior: the share of a point grid inside a sphere
+  dem::SphereHash spheres(d);
+  for (const Vec3& p : x) spheres.add(p, r);
   const double h = 0.1 * d, ri = R - 2 * d, z0 = 2 * d, z1 = c.rim_height_m - 2 * d;
   std::int64_t total = 0, solid = 0;
   for (double z = z0 + 0.5 * h; z < z1; z += h)
@@ -125,15 +121,7 @@ PourBed measure_pour(const PourCase& c, const std::vector<Vec3>& x) {
       for (double xx = -ri + 0.5 * h; xx < ri; xx += h) {
         if (xx * xx + y * y > ri * ri) continue;
         ++total;
-        const Vec3 q{xx, y, z};
-        bool in = false;
-        for (int dz = -1; dz <= 1 && !in; ++dz)
-          for (int dy = -1; dy <= 1 && !in; ++dy)
-            for (int dx = -1; dx <= 1 && !in; ++dx) {
-              const auto range = cells.equal_range(key(q + Vec3{dx * d, dy * d, dz * d}));
-              for (auto it = range.first; it != range.second && !in; ++it) in = norm2(it->second - q) < r * r;
-            }
-        solid += in;
+        solid += spheres.overlaps({xx, y, z}, 0);
       }
   b.interior_solid_fraction = total > 0 ? static_cast<double>(solid) / static_cast<double>(total) : 0;
   return b;

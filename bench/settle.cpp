@@ -82,67 +82,26 @@ const char* kHelp =
 
 // returns 0 ok, 2 bad, -1 help
 int parse(const std::vector<std::string>& args, Options& o) {
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    auto value = [&](std::string& out) {
-      if (k + 1 >= args.size()) {
-        std::fprintf(stderr, "augur bench settle: %s needs a value\n", a.c_str());
-        return false;
-      }
-      out = args[++k];
-      return true;
-    };
-    auto integer = [&](std::int64_t& out, std::int64_t lo) {
-      std::string s;
-      if (!value(s)) return false;
-      if (!parse_int(s, out) || out < lo) {
-        std::fprintf(stderr, "augur bench settle: %s wants an integer >= %lld, not '%s'\n", a.c_str(),
-                     static_cast<long long>(lo), s.c_str());
-        return false;
-      }
-      return true;
-    };
-    std::string s;
-    std::int64_t v = 0;
-    if (a == "--help" || a == "-h") return -1;
-    if (a == "--steps") { if (!integer(o.steps, 1)) return 2; }
-    else if (a == "--dilute-steps") { if (!integer(o.dilute_steps, 0)) return 2; }
-    else if (a == "--count") { if (!integer(o.count, 1)) return 2; }
-    else if (a == "--friction") {
-      if (!value(s)) return 2;
-      if (!parse_number(s, o.friction) || !(o.friction >= 0 && o.friction <= 10)) {
-        std::fprintf(stderr, "augur bench settle: --friction wants a sliding friction coefficient in [0, 10], not '%s'\n",
-                     s.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--threads") { if (!integer(v, 1)) return 2; o.threads = static_cast<int>(v); }
-    else if (a == "--scaling-steps") { if (!integer(o.scaling_steps, 1)) return 2; }
-    else if (a == "--repeat") { if (!integer(v, 1)) return 2; o.repeat = static_cast<int>(v); }
-    else if (a == "--seed") { if (!integer(v, 0)) return 2; o.seed = static_cast<std::uint64_t>(v); }
-    else if (a == "--skip-lammps") o.skip_lammps = true;
-    else if (a == "--energy-tally") o.energy_tally = true;
-    else if (a == "--lmp") { if (!value(o.lmp)) return 2; }
-    else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
-    else if (a == "--out") { if (!value(o.out)) return 2; }
-    else if (a == "--n-list") {
-      if (!value(s)) return 2;
-      o.n_list.clear();
-      if (s == "none") continue;
-      std::stringstream ss(s);
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        if (!parse_int(item, v) || v < 1) {
-          std::fprintf(stderr, "augur bench settle: --n-list wants positive integers separated by commas, not '%s'\n",
-                       s.c_str());
-          return 2;
-        }
-        o.n_list.push_back(v);
-      }
-    } else {
-      std::fprintf(stderr, "augur bench settle: unknown option '%s' (--help lists them)\n", a.c_str());
-      return 2;
-    }
+  ArgReader r(args, "augur bench settle");
+  while (r.next()) {
+    if (r.help()) return -1;
+    bool ok = true;
+    if (r.is("--steps")) ok = r.integer(o.steps, 1);
+    else if (r.is("--dilute-steps")) ok = r.integer(o.dilute_steps, 0);
+    else if (r.is("--count")) ok = r.integer(o.count, 1);
+    else if (r.is("--friction")) ok = r.number(o.friction, 0, 10);
+    else if (r.is("--threads")) ok = r.integer(o.threads, 1);
+    else if (r.is("--scaling-steps")) ok = r.integer(o.scaling_steps, 1);
+    else if (r.is("--repeat")) ok = r.integer(o.repeat, 1);
+    else if (r.is("--seed")) ok = r.seed(o.seed);
+    else if (r.is("--skip-lammps")) o.skip_lammps = true;
+    else if (r.is("--energy-tally")) o.energy_tally = true;
+    else if (r.is("--lmp")) ok = r.text(o.lmp);
+    else if (r.is("--keep")) ok = r.text(o.keep_dir);
+    else if (r.is("--out")) ok = r.text(o.out);
+    else if (r.is("--n-list")) ok = r.integers(o.n_list, 1, "none");
+    else return r.unknown();
+    if (!ok) return 2;
   }
   return 0;
 }
@@ -231,18 +190,9 @@ struct LammpsResult {
   PhaseTimes t;
 };
 
-// The LAMMPS input for the case.  The pair style gets the material numbers;
-// the traps of this build (shared/reference/peers.md, checked by two-particle runs):
-//   damping tsuji: input e' = 0.3666516 gives effective e = 0.5 (the EDEM form Augur uses);
-//     e' is found for any e by matching the damping ratio (see tsuji_input below)
-//   fix wall/gran hertz/material takes E*_wall = E/(2(1-nu)): give it E/(1+nu)
-//   fix wall/gran tangential mindlin NULL is wrong: give 8 G* explicitly
-//   tangential damping: Augur c_t = c_n sqrt(S_t/S_n) = c_n sqrt(4 G*/E*); LAMMPS c_t = x_gamma_t c_n
-std::string lammps_input(const SettleCase& c, double tsuji_e) {
-  const double E = c.youngs_modulus_Pa, nu = c.poisson_ratio;
-  const double e_star = E / (2 * (1 - nu * nu));
-  const double g_star = E / (4 * (2 - nu) * (1 + nu));
-  const double x_gamma_t = std::sqrt(4 * g_star / e_star);
+// The LAMMPS input for the case: the pair style and the walls get the material
+// numbers (bench::lammps_granular, with the traps of this build)
+std::string lammps_input(const SettleCase& c, const LammpsGranular& g) {
   const double L = c.side_m(), H = c.height_m;
   std::ostringstream s;
   s.precision(10);
@@ -251,14 +201,11 @@ std::string lammps_input(const SettleCase& c, double tsuji_e) {
     << "read_data data.settle\n"
     << "neighbor " << c.skin_m << " bin\nneigh_modify delay 0 every 1 check yes\n"
     << "pair_style granular\n"
-    << "pair_coeff * * hertz/material " << E << " " << tsuji_e << " " << nu << " tangential mindlin NULL "
-    << x_gamma_t << " " << c.friction << " damping tsuji\n";
+    << "pair_coeff * * " << g.pair << "\n";
   const char* planes[3][2] = {{"wx", "xplane"}, {"wy", "yplane"}, {"wz", "zplane"}};
   const double hi[3] = {L, L, H};
   for (int d = 0; d < 3; ++d)
-    s << "fix " << planes[d][0] << " all wall/gran granular hertz/material " << E / (1 + nu) << " " << tsuji_e << " "
-      << nu << " tangential mindlin " << 8 * g_star << " " << x_gamma_t << " " << c.friction << " damping tsuji "
-      << planes[d][1] << " 0.0 " << hi[d] << "\n";
+    s << "fix " << planes[d][0] << " all wall/gran granular " << g.wall << " " << planes[d][1] << " 0.0 " << hi[d] << "\n";
   s << "fix integ all nve/sphere\n"
     << "fix grav all gravity 9.81 vector 0 0 -1\n"
     << "timestep " << c.dt_s << "\n"
@@ -286,28 +233,19 @@ void write_data(const std::string& path, const SettleCase& c, const Initial& ini
 
 LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& o) {
   LammpsResult r;
-  namespace fs = std::filesystem;
-  fs::path dir;
-  bool temp = false;
-  if (!o.keep_dir.empty()) {
-    dir = o.keep_dir;
-    fs::create_directories(dir);
-  } else {
-    std::string tmpl = (fs::temp_directory_path() / "augur-settle-XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) {
-      r.error = "cannot create a temporary directory";
-      return r;
-    }
-    dir = tmpl;
-    temp = true;
-  }
-  constexpr double kTsujiInput = 0.3666516;  // effective e = 0.5 in this build (peers.md, checked)
-  if (std::fabs(c.restitution - 0.5) > 1e-12) {
-    r.error = "the LAMMPS tsuji input is calibrated for e = 0.5 only";
+  const LammpsGranular g = lammps_granular(c.youngs_modulus_Pa, c.poisson_ratio, c.restitution, c.friction);
+  if (!g.error.empty()) {
+    r.error = g.error;
     return r;
   }
+  WorkDir work(o.keep_dir, "settle");
+  if (!work.ok()) {
+    r.error = "cannot create a working folder for LAMMPS";
+    return r;
+  }
+  const std::filesystem::path dir = work.path();
   write_data((dir / "data.settle").string(), c, ini);
-  std::ofstream((dir / "in.settle").string()) << lammps_input(c, kTsujiInput);
+  std::ofstream((dir / "in.settle").string()) << lammps_input(c, g);
   const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 " + o.lmp +
                           " -in in.settle -log log.lammps -screen none > /dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
@@ -335,6 +273,7 @@ LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& 
   if (rc != 0 || loop.size() != 2) {
     r.error = "lmp failed (exit " + std::to_string(rc) + ")" + (last_error.empty() ? "" : ": " + last_error) +
               "; see " + (dir / "log.lammps").string();
+    work.keep_files();
     return r;
   }
   r.t.dilute_s = loop[0];
@@ -356,11 +295,11 @@ LammpsResult run_lammps(const SettleCase& c, const Initial& ini, const Options& 
   }
   if (static_cast<std::int64_t>(x.size()) != r.t.n) {
     r.error = "could not read the final positions from " + (dir / "final.dump").string();
+    work.keep_files();
     return r;
   }
   r.t.solid_fraction = solid_fraction(c, x);
   r.ok = true;
-  if (temp) fs::remove_all(dir);
   return r;
 }
 

@@ -66,46 +66,18 @@ const char* kHelp =
     "those is missed (the verdict says which); 1 a run failed; 2 bad options.\n";
 
 int parse(const std::vector<std::string>& args, Options& o) {
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    auto value = [&](std::string& out) {
-      if (k + 1 >= args.size()) {
-        std::fprintf(stderr, "augur bench threads: %s needs a value\n", a.c_str());
-        return false;
-      }
-      out = args[++k];
-      return true;
-    };
-    auto integer = [&](int& out, std::int64_t lo) {
-      std::string s;
-      std::int64_t v = 0;
-      if (!value(s)) return false;
-      if (!parse_int(s, v) || v < lo || v > 1024) {
-        std::fprintf(stderr, "augur bench threads: %s wants an integer >= %lld, not '%s'\n", a.c_str(),
-                     static_cast<long long>(lo), s.c_str());
-        return false;
-      }
-      out = static_cast<int>(v);
-      return true;
-    };
-    if (a == "--help" || a == "-h") return -1;
-    if (a == "--scenario") { if (!value(o.scenario)) return 2; }
-    else if (a == "--end") {
-      std::string s;
-      if (!value(s)) return 2;
-      if (!parse_number(s, o.end_s) || !(o.end_s > 0)) {
-        std::fprintf(stderr, "augur bench threads: --end wants a positive time (s), not '%s'\n", s.c_str());
-        return 2;
-      }
-    }
-    else if (a == "--threads") { if (!integer(o.threads, 2)) return 2; }
-    else if (a == "--busy") { if (!integer(o.busy, 0)) return 2; }
-    else if (a == "--repeat") { if (!integer(o.repeat, 1)) return 2; }
-    else if (a == "--out") { if (!value(o.out)) return 2; }
-    else {
-      std::fprintf(stderr, "augur bench threads: unknown option '%s' (--help lists them)\n", a.c_str());
-      return 2;
-    }
+  ArgReader r(args, "augur bench threads");
+  while (r.next()) {
+    if (r.help()) return -1;
+    bool ok = true;
+    if (r.is("--scenario")) ok = r.text(o.scenario);
+    else if (r.is("--end")) ok = r.positive(o.end_s);
+    else if (r.is("--threads")) ok = r.integer(o.threads, 2);
+    else if (r.is("--busy")) ok = r.integer(o.busy, 0);
+    else if (r.is("--repeat")) ok = r.integer(o.repeat, 1);
+    else if (r.is("--out")) ok = r.text(o.out);
+    else return r.unknown();
+    if (!ok) return 2;
   }
   return 0;
 }
