@@ -53,7 +53,8 @@ const char* kHelp =
     "\n"
     "options:\n"
     "  --count N            particles (4000)\n"
-    "  --steps N            timed steps of the turning screw (12500); the torque is averaged over the last half\n"
+    "  --steps N            timed steps of the turning screw (12500); the torque is averaged over the last half,\n"
+    "                       in 10 blocks whose spread gives its standard error\n"
     "  --settle-steps N     steps of the untimed settle phase (10000)\n"
     "  --rpm X              screw speed (60)\n"
     "  --repeat R           rounds of both runs; the fastest counts (1)\n"
@@ -72,69 +73,40 @@ const char* kHelp =
     "  --help               this text\n"
     "\n"
     "exit status: 0 every goal met (the conveyed material within 5 %, the drive torque within 3 % of\n"
-    "LIGGGHTS's, the state hash the same in every round); 3 the runs completed but a goal is missed\n"
-    "(the line saying DIFFERS names it); 1 a run failed; 2 bad options.\n";
+    "LIGGGHTS's with a standard error of at most 1 %, the state hash the same in every round); 3 the\n"
+    "runs completed but a goal is missed (the line saying DIFFERS or NOT MEASURED names it); 1 a run\n"
+    "failed; 2 bad options.\n";
 
 // returns 0 ok, 2 bad, -1 help
 int parse(const std::vector<std::string>& args, Options& o) {
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    auto value = [&](std::string& out) {
-      if (k + 1 >= args.size()) {
-        std::fprintf(stderr, "augur bench screw: %s needs a value\n", a.c_str());
-        return false;
-      }
-      out = args[++k];
-      return true;
-    };
-    auto integer = [&](std::int64_t& out, std::int64_t lo) {
-      std::string s;
-      if (!value(s)) return false;
-      if (!parse_int(s, out) || out < lo) {
-        std::fprintf(stderr, "augur bench screw: %s wants an integer >= %lld, not '%s'\n", a.c_str(),
-                     static_cast<long long>(lo), s.c_str());
-        return false;
-      }
-      return true;
-    };
-    auto number = [&](double& out) {
-      std::string s;
-      if (!value(s)) return false;
-      if (!parse_number(s, out) || !(out > 0)) {
-        std::fprintf(stderr, "augur bench screw: %s wants a positive number, not '%s'\n", a.c_str(), s.c_str());
-        return false;
-      }
-      return true;
-    };
-    std::int64_t v = 0;
-    if (a == "--help" || a == "-h") return -1;
-    if (a == "--count") { if (!integer(o.c.count, 1)) return 2; }
-    else if (a == "--steps") { if (!integer(o.c.steps, 2)) return 2; o.c.window_steps = o.c.steps / 2; }
-    else if (a == "--settle-steps") { if (!integer(o.c.settle_steps, 0)) return 2; }
-    else if (a == "--rpm") { if (!number(o.c.rpm)) return 2; }
-    else if (a == "--repeat") { if (!integer(v, 1)) return 2; o.repeat = static_cast<int>(v); }
-    else if (a == "--seed") { if (!integer(v, 1)) return 2; o.c.seed = static_cast<std::uint64_t>(v); }
-    else if (a == "--skip-liggghts") o.skip_liggghts = true;
-    else if (a == "--energy-tally") o.c.energy_tally = true;
-    else if (a == "--coulomb-limit") {
-      std::string s;
-      if (!value(s)) return 2;
-      if (s != "total" && s != "elastic") {
-        std::fprintf(stderr, "augur bench screw: --coulomb-limit wants total or elastic, not '%s'\n", s.c_str());
-        return 2;
-      }
-      o.c.coulomb_limit = s == "total" ? dem::CoulombLimit::total : dem::CoulombLimit::elastic;
+  ArgReader r(args, "augur bench screw");
+  while (r.next()) {
+    if (r.help()) return -1;
+    bool ok = true;
+    int k = 0;
+    if (r.is("--count")) ok = r.integer(o.c.count, 1);
+    else if (r.is("--steps")) {
+      ok = r.integer(o.c.steps, 2);
+      o.c.window_steps = o.c.steps / 2;
     }
-    else if (a == "--liggghts") { if (!value(o.liggghts)) return 2; }
-    else if (a == "--keep") { if (!value(o.keep_dir)) return 2; }
-    else if (a == "--out") { if (!value(o.out)) return 2; }
-    else if (a == "--coupling") { if (!value(o.coupling_scenario)) return 2; }
-    else if (a == "--coupling-end") { if (!number(o.coupling_end_s)) return 2; }
-    else if (a == "--coupling-feed") { if (!number(o.coupling_feed)) return 2; }
-    else {
-      std::fprintf(stderr, "augur bench screw: unknown option '%s' (--help lists them)\n", a.c_str());
-      return 2;
+    else if (r.is("--settle-steps")) ok = r.integer(o.c.settle_steps, 0);
+    else if (r.is("--rpm")) ok = r.positive(o.c.rpm);
+    else if (r.is("--repeat")) ok = r.integer(o.repeat, 1);
+    else if (r.is("--seed")) ok = r.seed(o.c.seed);
+    else if (r.is("--skip-liggghts")) o.skip_liggghts = true;
+    else if (r.is("--energy-tally")) o.c.energy_tally = true;
+    else if (r.is("--coulomb-limit")) {
+      ok = r.choice(k, {"total", "elastic"});
+      o.c.coulomb_limit = k == 0 ? dem::CoulombLimit::total : dem::CoulombLimit::elastic;
     }
+    else if (r.is("--liggghts")) ok = r.text(o.liggghts);
+    else if (r.is("--keep")) ok = r.text(o.keep_dir);
+    else if (r.is("--out")) ok = r.text(o.out);
+    else if (r.is("--coupling")) ok = r.text(o.coupling_scenario);
+    else if (r.is("--coupling-end")) ok = r.positive(o.coupling_end_s);
+    else if (r.is("--coupling-feed")) ok = r.positive(o.coupling_feed);
+    else return r.unknown();
+    if (!ok) return 2;
   }
   return 0;
 }
@@ -145,12 +117,35 @@ double centre_x(const std::vector<Vec3>& x) {
   return x.empty() ? 0 : s / static_cast<double>(x.size());
 }
 
+// The window's torque from its block means: the mean and its standard error
+// (the blocks' spread over sqrt(n); the blocks, a tenth of the window each, are
+// taken as independent, which a screw's once-a-turn cycle makes approximate)
+struct BlockMean {
+  double mean = std::nan(""), se = std::nan("");
+  int blocks = 0;
+};
+
+BlockMean block_mean(const std::vector<double>& b) {
+  BlockMean m;
+  m.blocks = static_cast<int>(b.size());
+  if (b.empty()) return m;
+  double s = 0, s2 = 0;
+  for (double v : b) s += v;
+  m.mean = s / static_cast<double>(b.size());
+  for (double v : b) s2 += (v - m.mean) * (v - m.mean);
+  m.se = b.size() > 1 ? std::sqrt(s2 / static_cast<double>(b.size() - 1) / static_cast<double>(b.size())) : std::nan("");
+  return m;
+}
+
+// the block ending at step e (a multiple of block_steps()) lies in the window
+bool in_window(const ScrewCase& c, std::int64_t e) { return e - c.block_steps() >= c.steps - c.window_steps && e <= c.steps; }
+
 struct Result {
   bool ok = false;
   std::string error;
   std::int64_t n = 0, steps = 0;
   double seconds = 0, cpu_seconds = 0;  // the timed phase
-  double torque_Nm = 0;                 // drive torque: -(particles' torque on the screw) . rotation axis
+  BlockMean torque_Nm;                  // drive torque: -(particles' torque on the screw) . rotation axis
   double xcm_shift_m = 0;               // centre of mass along the axis, end - start
   std::int64_t list_builds = 0;
   std::uint64_t hash = 0;
@@ -179,19 +174,24 @@ Result run_augur(const ScrewCase& c, const ScrewStart& s) {
   const std::size_t screw = sim.model().walls.size() - 1;
   const Vec3 u = c.rotation_axis();
   const double x0 = centre_x(sim.state().particles.x);
-  const std::int64_t first = c.steps - c.window_steps;
-  double torque = 0;
+  const std::int64_t B = c.block_steps();
+  std::vector<double> blocks;
+  double block = 0;
   const double c0 = cpu_seconds();
   const auto t0 = Clock::now();
   for (std::int64_t k = 0; k < c.steps; ++k) {
     sim.step();
-    if (k >= first) torque += dot(sim.report().wall_loads[screw].torque_Nm, u);
+    block -= dot(sim.report().wall_loads[screw].torque_Nm, u);
+    if ((k + 1) % B == 0) {
+      if (in_window(c, k + 1)) blocks.push_back(block / static_cast<double>(B));
+      block = 0;
+    }
   }
   r.seconds = seconds_since(t0);
   r.cpu_seconds = cpu_seconds() - c0;
   r.n = static_cast<std::int64_t>(sim.state().particles.size());
   r.steps = c.steps;
-  r.torque_Nm = -torque / static_cast<double>(c.window_steps);
+  r.torque_Nm = block_mean(blocks);
   r.xcm_shift_m = centre_x(sim.state().particles.x) - x0;
   r.list_builds = sim.state().list_builds;
   r.hash = sim.state_hash();
@@ -240,22 +240,23 @@ Result run_liggghts(const ScrewCase& c, const ScrewStart& s, const Options& o) {
     if (std::sscanf(line.c_str(), "Neighbor list builds = %lld", &builds) == 1) r.list_builds = builds;
     if (line.find("ERROR") != std::string::npos) last_error = line;
   }
-  // torque.txt: comment lines, then "step Tx Ty Tz" (window mean)
+  // torque.txt: comment lines, then "step Tx Ty Tz", the mean of the block ending at that step
   std::ifstream tq(dir.file("torque.txt"));
-  Vec3 T;
-  bool have_t = false;
+  std::vector<double> blocks;
   while (std::getline(tq, line)) {
     long long step = 0;
+    Vec3 T;
     if (line.empty() || line[0] == '#') continue;
-    if (std::sscanf(line.c_str(), "%lld %lf %lf %lf", &step, &T.x, &T.y, &T.z) == 4) have_t = true;
+    if (std::sscanf(line.c_str(), "%lld %lf %lf %lf", &step, &T.x, &T.y, &T.z) == 4 && in_window(c, step))
+      blocks.push_back(-dot(T, c.rotation_axis()));
   }
-  if (rc != 0 || !looped || xcm.size() != 2 || !have_t) {
+  if (rc != 0 || !looped || xcm.size() != 2) {
     r.error = "liggghts failed (exit " + std::to_string(rc) + ")" + (last_error.empty() ? "" : ": " + last_error) +
               (o.keep_dir.empty() ? "; rerun with --keep DIR to keep its files" : "; see " + dir.file("screen.txt"));
     return r;
   }
   r.cpu_seconds = r.seconds * cpu_use;
-  r.torque_Nm = -dot(T, c.rotation_axis());
+  r.torque_Nm = block_mean(blocks);
   r.xcm_shift_m = xcm[1] - xcm[0];
   r.ok = true;
   return r;
@@ -348,16 +349,19 @@ int screw_command(const std::vector<std::string>& args) {
   out("fastest of " + std::to_string(o.repeat) + " rounds; load average before: " + load0 + ", after: " + load1 + "\n" +
       machine_line() + "\n\n");
   out("| code (1 thread) | particle-steps/s | by CPU time | drive torque, last " + fmt("%.3g", static_cast<double>(c.window_steps) * c.dt_s) +
-      " s (N m) | centre of mass moved along the axis (mm) |\n|---|---:|---:|---:|---:|\n");
+      " s (N m, mean +- standard error of " + std::to_string(a.torque_Nm.blocks) + " blocks) | centre of mass moved along the axis (mm) |\n|---|---:|---:|---:|---:|\n");
   auto row = [&](const char* name, const Result& r) {
-    out(std::string("| ") + name + " | " + mps(r.rate()) + " | " + mps(r.cpu_rate()) + " | " + fmt("%.4f", r.torque_Nm) +
+    out(std::string("| ") + name + " | " + mps(r.rate()) + " | " + mps(r.cpu_rate()) + " | " + fmt("%.4f", r.torque_Nm.mean) + " +- " + fmt("%.4f", r.torque_Nm.se) +
         " | " + fmt("%.3f", r.xcm_shift_m * 1e3) + " |\n");
   };
   row("Augur", a);
+  // the torque difference and its standard error (the two runs' errors independent)
+  const double T_l = l.torque_Nm.mean, dT = (a.torque_Nm.mean - T_l) / std::fabs(T_l);
+  const double dT_se = std::hypot(a.torque_Nm.se, l.torque_Nm.se) / std::fabs(T_l);
   if (!o.skip_liggghts) {
     row("LIGGGHTS 3.8", l);
     out("| Augur / LIGGGHTS | " + fmt("%.2f x", a.rate() / l.rate()) + " | " + fmt("%.2f x", a.cpu_rate() / l.cpu_rate()) +
-        " | " + fmt("%+.1f %%", 100 * (a.torque_Nm - l.torque_Nm) / l.torque_Nm) + " | " +
+        " | " + fmt("%+.1f %%", 100 * dT) + " +- " + fmt("%.1f %%", 100 * dT_se) + " | " +
         fmt("%+.1f %%", 100 * (a.xcm_shift_m - l.xcm_shift_m) / l.xcm_shift_m) + " |\n");
   }
   bool missed = false;  // a goal or the rounds' reproducibility missed: exit 3 (kHelp)
@@ -366,12 +370,18 @@ int screw_command(const std::vector<std::string>& args) {
     // friction at the flights and the shaft, with the physics matched (coulomb_limit
     // total, LIGGGHTS's): 3 % (issue 10 item 3; docs/validation/contact_models.md)
     const double dx = std::fabs(a.xcm_shift_m - l.xcm_shift_m) / std::fabs(l.xcm_shift_m);
-    const double dt = std::fabs(a.torque_Nm - l.torque_Nm) / std::fabs(l.torque_Nm);
-    missed = missed || !(dx <= 0.05) || !(dt <= 0.03);  // a NaN (no samples) misses too
+    // the torque agrees only where the window measures it to a third of the goal
+    const double dt = std::fabs(dT);
+    const bool judged = dT_se <= 0.01;
+    missed = missed || !(dx <= 0.05) || !(dt <= 0.03) || !judged;  // a NaN (no samples) misses too
     out("\nconveyed material " + std::string(dx <= 0.05 ? "agrees within" : "DIFFERS by more than") + " 5 %: " +
-        fmt("%.1f %%", 100 * dx) + "; drive torque " + (dt <= 0.03 ? "agrees within" : "DIFFERS by more than") + " 3 %: " +
-        fmt("%.1f %%", 100 * dt) + " (coulomb_limit " + dem::coulomb_limit_name(c.coulomb_limit) + "); LIGGGHTS " +
-        std::to_string(l.list_builds) + " list builds\n");
+        fmt("%.1f %%", 100 * dx) + "; drive torque " +
+        (!judged ? "NOT MEASURED to" : dt <= 0.03 ? "agrees within" : "DIFFERS by more than") + " 3 %: " +
+        fmt("%.1f %%", 100 * dt) + " +- " + fmt("%.1f %%", 100 * dT_se) + " (coulomb_limit " +
+        dem::coulomb_limit_name(c.coulomb_limit) + "); LIGGGHTS " + std::to_string(l.list_builds) + " list builds\n");
+    if (!judged)
+      out("the torque's standard error (" + fmt("%.1f %%", 100 * dT_se) +
+          ") is above 1 %: this window cannot judge the 3 % goal; a longer run (--steps) narrows it\n");
   }
   missed = missed || (o.repeat > 1 && !same);
   out("\nAugur: " + std::to_string(a.n) + " particles, " + std::to_string(a.list_builds) + " list builds, energy tally " +

@@ -1,5 +1,6 @@
 #include "bench/screw_case.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -9,6 +10,8 @@
 #include "geometry/mesh_io.hpp"
 
 namespace augur::bench {
+
+std::int64_t ScrewCase::block_steps() const { return std::max<std::int64_t>(1, window_steps / std::max(1, torque_blocks)); }
 
 double ScrewCase::omega_rad_s() const { return rpm * 2 * std::numbers::pi / 60; }
 
@@ -123,7 +126,8 @@ void write_liggghts_case(const ScrewCase& c, const ScrewStart& s, const std::str
     << "fix turn all move/mesh mesh screw rotate origin 0 0 0 axis " << u.x << " " << u.y << " " << u.z
     << " period " << 60.0 / c.rpm << "\n"
     << "fix integr all nve/sphere\n"
-    << "fix tq all ave/time 1 " << c.window_steps << " " << c.steps << " f_screw[4] f_screw[5] f_screw[6] file torque.txt\n"
+    << "fix tq all ave/time 1 " << c.block_steps() << " " << c.block_steps()
+    << " f_screw[4] f_screw[5] f_screw[6] file torque.txt\n"
     << "variable xcm equal xcm(all,x)\n"
     << "thermo_style custom step atoms ke\nthermo " << c.steps << "\n"
     << "print \"AUGUR_XCM ${xcm}\"\n"

@@ -30,6 +30,7 @@ struct ScrewCase {
   std::int64_t settle_steps = 10000;     // 0.2 s with the screw at rest (untimed, Augur only)
   std::int64_t steps = 12500;            // 0.25 s turning (timed, both codes)
   std::int64_t window_steps = 6250;      // torque averaged over the last window_steps
+  int torque_blocks = 10;                // the window in blocks: their means give the torque's standard error
   // screw: the conveyor scenario's (scenarios/screw_conveyor.yaml)
   double outer_diameter_m = 0.06, shaft_diameter_m = 0.024, pitch_m = 0.06, flight_thickness_m = 0.004;
   double screw_length_m = 0.234, screw_start_x_m = 0.003, target_edge_m = 0.004;
@@ -42,6 +43,9 @@ struct ScrewCase {
   // codes start from is the one Augur settles with it (elastic: main's bench before issue 10 item 3)
   dem::CoulombLimit coulomb_limit = dem::CoulombLimit::total;
 
+  // steps per block of the torque window; the window is the last torque_blocks whole blocks
+  // (blocks end at multiples of block_steps(), as LIGGGHTS's fix ave/time writes them)
+  std::int64_t block_steps() const;
   double omega_rad_s() const;            // rotation speed about rotation_axis()
   Vec3 rotation_axis() const { return {-1, 0, 0}; }
   double particle_mass_kg() const;
@@ -62,8 +66,8 @@ struct ScrewStart {
 // Writes in.screw, data.screw and screw.stl into dir (LIGGGHTS 3.8, units si).
 // The input prints "AUGUR_XCM <x>" before and after the run (the centre of
 // mass along the axis) and writes torque.txt: the torque of the particles on
-// the screw about the origin (a point on its axis), averaged over the last
-// window_steps.  Throws std::runtime_error if a file cannot be written.
+// the screw about the origin (a point on its axis), averaged over each block
+// of block_steps().  Throws std::runtime_error if a file cannot be written.
 void write_liggghts_case(const ScrewCase& c, const ScrewStart& s, const std::string& dir);
 
 }  // namespace augur::bench

@@ -167,8 +167,8 @@ TEST(SurfaceTravel, BoundsEveryVertexAndIsTightAboutTheAxis) {
 
 // The command against LIGGGHTS on a short case, twice (--repeat 2): its exit status is its
 // verdict, 0 when every goal line agrees and the rounds' hashes are the same, 3 when a line
-// says DIFFERS.  At 40 steps LIGGGHTS's log has no torque or travel sample yet, so its figures
-// are NaN, and a NaN must miss the goal (it passed it before: NaN > 0.05 is false).
+// says DIFFERS or NOT MEASURED.  At 40 steps LIGGGHTS's log has no travel sample yet, so its
+// figures are NaN, and a NaN must miss the goal (it passed it before: NaN > 0.05 is false).
 TEST(BenchScrew, CommandRunsAgainstLiggghtsAndItsExitStatusIsItsVerdict) {
   if (!bench::program_available("liggghts")) GTEST_SKIP() << "liggghts not installed";
   const auto md = std::filesystem::temp_directory_path() / ("augur_bench_screw_" + std::to_string(::getpid()) + ".md");
@@ -180,7 +180,8 @@ TEST(BenchScrew, CommandRunsAgainstLiggghtsAndItsExitStatusIsItsVerdict) {
   std::filesystem::remove(md);
   ASSERT_NE(text.str().find("conveyed material"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("(identical in every round)"), std::string::npos) << "deterministic: " << text.str();
-  const bool differs = text.str().find("DIFFERS") != std::string::npos;
+  const bool differs =
+      text.str().find("DIFFERS") != std::string::npos || text.str().find("NOT MEASURED") != std::string::npos;
   EXPECT_EQ(rc, differs ? 3 : 0) << text.str();
 }
 
