@@ -54,7 +54,8 @@ const char* kHelp =
     "options:\n"
     "  --count N            particles (4000)\n"
     "  --steps N            timed steps of the turning screw (12500); the torque is averaged over the last half,\n"
-    "                       in 10 blocks whose spread gives its standard error\n"
+    "                       in 10 blocks; the torque difference's standard error is the spread of the blocks' paired\n"
+    "                       differences (which cancels the growth of the torque as the box fills ahead)\n"
     "  --settle-steps N     steps of the untimed settle phase (10000)\n"
     "  --rpm X              screw speed (60)\n"
     "  --repeat R           rounds of both runs; the fastest counts (1)\n"
@@ -117,9 +118,12 @@ double centre_x(const std::vector<Vec3>& x) {
   return x.empty() ? 0 : s / static_cast<double>(x.size());
 }
 
-// The window's torque from its block means: the mean and its standard error
-// (the blocks' spread over sqrt(n); the blocks, a tenth of the window each, are
-// taken as independent, which a screw's once-a-turn cycle makes approximate)
+// The window's torque from its block means: their mean and standard error (the
+// blocks' spread over sqrt(n)).  In a closed box the material piles up ahead of the
+// screw and the torque grows over the run, so one code's blocks spread by that trend;
+// both codes run the same case, so the blocks' paired differences cancel it, and their
+// spread gives the difference's standard error.  (Blocks a tenth of the window each,
+// taken as independent: approximate, with a once-a-turn cycle.)
 struct BlockMean {
   double mean = std::nan(""), se = std::nan("");
   int blocks = 0;
@@ -145,7 +149,8 @@ struct Result {
   std::string error;
   std::int64_t n = 0, steps = 0;
   double seconds = 0, cpu_seconds = 0;  // the timed phase
-  BlockMean torque_Nm;                  // drive torque: -(particles' torque on the screw) . rotation axis
+  std::vector<double> torque_blocks_Nm;  // drive torque, -(particles' torque on the screw) . rotation axis, per block
+  BlockMean torque_Nm;                   // their mean
   double xcm_shift_m = 0;               // centre of mass along the axis, end - start
   std::int64_t list_builds = 0;
   std::uint64_t hash = 0;
@@ -191,6 +196,7 @@ Result run_augur(const ScrewCase& c, const ScrewStart& s) {
   r.cpu_seconds = cpu_seconds() - c0;
   r.n = static_cast<std::int64_t>(sim.state().particles.size());
   r.steps = c.steps;
+  r.torque_blocks_Nm = blocks;
   r.torque_Nm = block_mean(blocks);
   r.xcm_shift_m = centre_x(sim.state().particles.x) - x0;
   r.list_builds = sim.state().list_builds;
@@ -256,6 +262,7 @@ Result run_liggghts(const ScrewCase& c, const ScrewStart& s, const Options& o) {
     return r;
   }
   r.cpu_seconds = r.seconds * cpu_use;
+  r.torque_blocks_Nm = blocks;
   r.torque_Nm = block_mean(blocks);
   r.xcm_shift_m = xcm[1] - xcm[0];
   r.ok = true;
@@ -349,19 +356,23 @@ int screw_command(const std::vector<std::string>& args) {
   out("fastest of " + std::to_string(o.repeat) + " rounds; load average before: " + load0 + ", after: " + load1 + "\n" +
       machine_line() + "\n\n");
   out("| code (1 thread) | particle-steps/s | by CPU time | drive torque, last " + fmt("%.3g", static_cast<double>(c.window_steps) * c.dt_s) +
-      " s (N m, mean +- standard error of " + std::to_string(a.torque_Nm.blocks) + " blocks) | centre of mass moved along the axis (mm) |\n|---|---:|---:|---:|---:|\n");
+      " s (N m, mean +- the spread of " + std::to_string(a.torque_Nm.blocks) + " blocks' means over sqrt(n)) | centre of mass moved along the axis (mm) |\n|---|---:|---:|---:|---:|\n");
   auto row = [&](const char* name, const Result& r) {
     out(std::string("| ") + name + " | " + mps(r.rate()) + " | " + mps(r.cpu_rate()) + " | " + fmt("%.4f", r.torque_Nm.mean) + " +- " + fmt("%.4f", r.torque_Nm.se) +
         " | " + fmt("%.3f", r.xcm_shift_m * 1e3) + " |\n");
   };
   row("Augur", a);
-  // the torque difference and its standard error (the two runs' errors independent)
-  const double T_l = l.torque_Nm.mean, dT = (a.torque_Nm.mean - T_l) / std::fabs(T_l);
-  const double dT_se = std::hypot(a.torque_Nm.se, l.torque_Nm.se) / std::fabs(T_l);
+  // the torque difference and its standard error, from the blocks' paired differences
+  const double T_l = l.torque_Nm.mean;
+  std::vector<double> diff;
+  for (std::size_t b = 0; b < a.torque_blocks_Nm.size() && b < l.torque_blocks_Nm.size(); ++b)
+    diff.push_back((a.torque_blocks_Nm[b] - l.torque_blocks_Nm[b]) / std::fabs(T_l));
+  const BlockMean d = a.torque_blocks_Nm.size() == l.torque_blocks_Nm.size() ? block_mean(diff) : BlockMean{};
+  const double dT = d.mean, dT_se = d.se;
   if (!o.skip_liggghts) {
     row("LIGGGHTS 3.8", l);
     out("| Augur / LIGGGHTS | " + fmt("%.2f x", a.rate() / l.rate()) + " | " + fmt("%.2f x", a.cpu_rate() / l.cpu_rate()) +
-        " | " + fmt("%+.1f %%", 100 * dT) + " +- " + fmt("%.1f %%", 100 * dT_se) + " | " +
+        " | " + fmt("%+.1f %%", 100 * dT) + " +- " + fmt("%.1f %%", 100 * dT_se) + " (paired blocks) | " +
         fmt("%+.1f %%", 100 * (a.xcm_shift_m - l.xcm_shift_m) / l.xcm_shift_m) + " |\n");
   }
   bool missed = false;  // a goal or the rounds' reproducibility missed: exit 3 (kHelp)
