@@ -66,7 +66,24 @@ struct ContactLaw {
     // rolling resistance (its limit mu_r R* F_n on the elastic normal load, the cohesion piece's,
     // cohesion.hpp, whichever force the Coulomb limit takes)
     RollingOut ro;
-    if constexpr (kHasRolling) ro = Rolling::moment(c, k, f_t, cn.f_load, no.s_n, dt, h.m_roll);
+    if constexpr (kHasRolling) {
+      // a rolling spring whose stiffness follows S_n (EPSD) changes its energy at a fixed
+      // moment without any work: booked against the stiffness of the step before, S_n at the
+      // overlap before the drift, delta + v_n dt (exact but for the tangential drift's
+      // second-order share; JKR keeps the last contact radius)
+      double d_k = 0;
+      if constexpr (requires { Rolling::stiffness_drop(c, 0.0, 0.0, 0.0, h.m_roll); }) {
+        double s_n_old = 0;
+        if constexpr (kTension) s_n_old = cn.s_n_old;
+        else {
+          const double delta_old = k.delta + v_n * dt;
+          s_n_old = delta_old > 0.0 ? Normal::eval(c, k.r_eff, delta_old).s_n : 0.0;
+        }
+        d_k = Rolling::stiffness_drop(c, k.r_eff, s_n_old, no.s_n, h.m_roll);
+      }
+      ro = Rolling::moment(c, k, f_t, cn.f_load, no.s_n, dt, h.m_roll);
+      ro.d += d_k;
+    }
     // dashpot power c_n v_n^2 at the drift's v_n (the kernels add the step's other half, as for friction)
     double d_n = c_n * v_n * v_n * dt;
     if constexpr (kTension) d_n += cn.d_jump;  // the jump of the force at formation (cohesion.hpp)

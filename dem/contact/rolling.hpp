@@ -210,7 +210,12 @@ struct EdemStandardRolling {
 // A sphere on an incline stays at rest for tan(theta) < mu_r and rolls above.
 // Dissipated over the step (as for the tangential spring, U_r = |M_k|^2 / (2 k_r)):
 //   elastic   c_r |omega_r|^2 dt                   the dashpot
+//             + 1/2 k_r |omega_r|^2 dt^2           the update's own loss: the spring gives up
+//                                                  M_k.omega_r dt - 1/2 k_r |omega_r|^2 dt^2, the
+//                                                  bodies get M_k'.omega_r dt (M_k' after the update)
 //   plastic   -M_r.omega_r dt - (U_r' - U_r)       work in not kept by the capped spring
+//   both      |M_k|^2 / 2 (1/k_r,old - 1/k_r)      the spring's energy lost as k_r follows S_n at a
+//                                                  fixed moment (stiffness_drop, the step before's k_r)
 struct EpsdRolling {
   static constexpr const char* kName = "epsd";
   static constexpr int kHistorySlots = 1;  // the spring moment
@@ -233,11 +238,16 @@ struct EpsdRolling {
     const double cr = c.rolling_damping * 2.0 * std::sqrt(k.i_eff * kr);
     const Vec3 m = mk - cr * w;
     const Vec3 md = -cr * w;
-    return {m, -1.0 * m, cr * norm2(w) * dt, md, -1.0 * md};
+    return {m, -1.0 * m, cr * norm2(w) * dt + 0.5 * kr * norm2(w) * dt * dt, md, -1.0 * md};
   }
   static double energy(const PairCoeffs& c, double s_n, double r_eff, const Vec3* m_k) {
     const double kr = 2.25 * s_n * c.mu_roll * c.mu_roll * r_eff * r_eff;
     return kr > 0.0 ? 0.5 * norm2(*m_k) / kr : 0.0;
+  }
+  // U_r(k_r,old) - U_r(k_r) at the moment before this step's update (the rotation keeps |M_k|);
+  // none for a new contact (no stiffness before)
+  static double stiffness_drop(const PairCoeffs& c, double r_eff, double s_n_old, double s_n, const Vec3* m_k) {
+    return s_n_old > 0.0 ? energy(c, s_n_old, r_eff, m_k) - energy(c, s_n, r_eff, m_k) : 0.0;
   }
 };
 
