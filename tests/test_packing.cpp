@@ -152,9 +152,9 @@ TEST(Packing, SettleSolidFractionAgainstLammpsAcrossFriction) {
 // inserts into 1 dm3) against LAMMPS from the very same pour, seeds 11-13
 // (tests/reference/pour_lammps_n1400.csv, `augur bench pour`).  The goal is agreement within
 // 1 % on the bulk density (strike-off at the rim) and on the interior solid fraction; measured
-// on the three-seed means -0.49 % and -0.62 % (single seeds: -0.27 to -0.79 % and -0.18 to
-// -0.87 %; without rolling friction +0.27 % and +0.50 %: the rest is EPSD's spring against
-// LAMMPS's sds matched at one load).  A wrong restitution, friction or wall would move the
+// on the three-seed means -0.15 % and +0.41 % (single seeds: -1.1 to +0.7 % and -0.34 to
+// +1.48 %; LAMMPS's own means move by 0.1 % and 0.55 % with its input's coefficients
+// rounded at the seventh digit, the resolution of three seeds).  A wrong restitution, friction or wall would move the
 // bed by more: mu 0.1 against 0.5 moves the settled bed by 6 %, the insertion speed alone
 // (Augur's inlet with and without fall_from_top, `augur bench pour`) by 2 %.
 TEST(Packing, PourAgainstLammps) {
