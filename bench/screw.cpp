@@ -54,7 +54,8 @@ const char* kHelp =
     "options:\n"
     "  --count N            particles (4000)\n"
     "  --steps N            timed steps of the turning screw (12500); the torque is averaged over the last half,\n"
-    "                       in 10 blocks; the torque difference's standard error is the spread of the blocks' paired\n"
+    "                       in 10 blocks (9 when half the steps is no multiple of 10); the torque difference's\n"
+    "                       standard error is the spread of the blocks' paired\n"
     "                       differences (which cancels the growth of the torque as the box fills ahead)\n"
     "  --settle-steps N     steps of the untimed settle phase (10000)\n"
     "  --rpm X              screw speed (60)\n"
@@ -249,14 +250,16 @@ Result run_liggghts(const ScrewCase& c, const ScrewStart& s, const Options& o) {
   // torque.txt: comment lines, then "step Tx Ty Tz", the mean of the block ending at that step
   std::ifstream tq(dir.file("torque.txt"));
   std::vector<double> blocks;
+  bool have_t = false;  // a torque line at all (none: LIGGGHTS failed)
   while (std::getline(tq, line)) {
     long long step = 0;
     Vec3 T;
     if (line.empty() || line[0] == '#') continue;
-    if (std::sscanf(line.c_str(), "%lld %lf %lf %lf", &step, &T.x, &T.y, &T.z) == 4 && in_window(c, step))
-      blocks.push_back(-dot(T, c.rotation_axis()));
+    if (std::sscanf(line.c_str(), "%lld %lf %lf %lf", &step, &T.x, &T.y, &T.z) != 4) continue;
+    have_t = true;
+    if (in_window(c, step)) blocks.push_back(-dot(T, c.rotation_axis()));
   }
-  if (rc != 0 || !looped || xcm.size() != 2) {
+  if (rc != 0 || !looped || xcm.size() != 2 || !have_t) {
     r.error = "liggghts failed (exit " + std::to_string(rc) + ")" + (last_error.empty() ? "" : ": " + last_error) +
               (o.keep_dir.empty() ? "; rerun with --keep DIR to keep its files" : "; see " + dir.file("screen.txt"));
     return r;

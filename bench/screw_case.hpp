@@ -43,8 +43,10 @@ struct ScrewCase {
   // codes start from is the one Augur settles with it (elastic: main's bench before issue 10 item 3)
   dem::CoulombLimit coulomb_limit = dem::CoulombLimit::total;
 
-  // steps per block of the torque window; the window is the last torque_blocks whole blocks
-  // (blocks end at multiples of block_steps(), as LIGGGHTS's fix ave/time writes them)
+  // steps per block of the torque window: window_steps / torque_blocks; the blocks end at
+  // multiples of it (as LIGGGHTS's fix ave/time writes them), and the window's are those
+  // wholly in the last window_steps (torque_blocks of them, or one fewer when
+  // window_steps is no multiple of torque_blocks)
   std::int64_t block_steps() const;
   double omega_rad_s() const;            // rotation speed about rotation_axis()
   Vec3 rotation_axis() const { return {-1, 0, 0}; }

@@ -137,8 +137,9 @@ struct WallTouch {
 // (WallTouch::curvature_1_m): Hertz's equivalent radius sqrt(R'_1 R'_2) of the relative
 // radii R'_1 = 1/(1/R - kappa), R'_2 = R (Johnson, Contact Mechanics, 1985, 4.2; the
 // ellipticity's correction to the load is 0.3 % at R kappa = 1/4), R for a flat wall.
-// LAMMPS's zcylinder takes the mean curvature instead, 1/R* = 1/R - kappa/2 (0.2 % below
-// this at R kappa = 0.15).  A sphere as wide as the bore (R kappa >= 1) is held at 1000 R.
+// LAMMPS's zcylinder takes the mean curvature instead, 1/R* = 1/R - kappa/2 (0.3 % below
+// this at R kappa = 0.15).  Past a tube's rim (its edge, curvature 0) R* falls back to R:
+// the force steps there by up to 7 % at R kappa = 1/4.  A sphere as wide as the bore (R kappa >= 1) is held at 1000 R.
 inline double wall_contact_radius(double R, double kappa) {
   const double s = 1.0 - R * kappa;
   return s > 1e-6 ? R / std::sqrt(s) : 1e3 * R;

@@ -209,10 +209,9 @@ struct EdemStandardRolling {
 // I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1 (Ai et al. eq. 14).
 // A sphere on an incline stays at rest for tan(theta) < mu_r and rolls above.
 // Dissipated over the step (as for the tangential spring, U_r = |M_k|^2 / (2 k_r)):
-//   elastic   c_r |omega_r|^2 dt                   the dashpot
-//             + 1/2 k_r |omega_r|^2 dt^2           the update's own loss: the spring gives up
-//                                                  M_k.omega_r dt - 1/2 k_r |omega_r|^2 dt^2, the
-//                                                  bodies get M_k'.omega_r dt (M_k' after the update)
+//   elastic   c_r |omega_r|^2 dt                   the dashpot (the spring's update loses nothing:
+//                                                  the half kicks apply the moments before and after
+//                                                  it, (M_k + M_k')/2 . omega_r dt = -(U_r' - U_r))
 //   plastic   -M_r.omega_r dt - (U_r' - U_r)       work in not kept by the capped spring
 //   both      |M_k|^2 / 2 (1/k_r,old - 1/k_r)      the spring's energy lost as k_r follows S_n at a
 //                                                  fixed moment (stiffness_drop, the step before's k_r)
@@ -238,7 +237,7 @@ struct EpsdRolling {
     const double cr = c.rolling_damping * 2.0 * std::sqrt(k.i_eff * kr);
     const Vec3 m = mk - cr * w;
     const Vec3 md = -cr * w;
-    return {m, -1.0 * m, cr * norm2(w) * dt + 0.5 * kr * norm2(w) * dt * dt, md, -1.0 * md};
+    return {m, -1.0 * m, cr * norm2(w) * dt, md, -1.0 * md};
   }
   static double energy(const PairCoeffs& c, double s_n, double r_eff, const Vec3* m_k) {
     const double kr = 2.25 * s_n * c.mu_roll * c.mu_roll * r_eff * r_eff;
