@@ -22,6 +22,10 @@
 #include "app/scenario.hpp"
 #include "app/summary.hpp"
 
+namespace augur::dem {
+struct State;
+}
+
 namespace augur::app {
 
 class Case {
@@ -74,6 +78,9 @@ struct RunControl {
   double progress_interval_s = 1.0;
   // called after every series row with the channel names and the row's values
   std::function<void(std::span<const std::string>, std::span<const double>)> on_row;
+  // called at every snapshot (output.snapshot_interval_s, the first state and the last) with
+  // the whole DEM state, in memory as in run.h5: measurements of the particles themselves
+  std::function<void(const dem::State&)> on_snapshot;
   // polled after every step: true stops the run as interrupted (a checkpoint is written with out_dir)
   std::function<bool()> stop;
   std::int64_t interrupt_after_steps = -1;  // stop as if interrupted after this many steps (tests; -1: never)

@@ -424,6 +424,7 @@ class Runner {
     const dem::State& s = sim_->state();
     if (first) snap = row = true;
     if (snap && out_) out_->write_snapshot(s);
+    if (snap && ctl_.on_snapshot) ctl_.on_snapshot(s);
     if (!row) return;
     row_.e = sim_->energies();
     row_.r = sim_->report();

@@ -20,6 +20,7 @@
 #include <optional>
 
 #include "app/case.hpp"
+#include "dem/model.hpp"
 
 namespace py = pybind11;
 using augur::app::Case;
@@ -83,11 +84,38 @@ py::dict param_dict(const augur::app::ScenarioParam& p) {
   return d;
 }
 
+// The particles of a snapshot as numpy arrays (copies): id, material, radius_m, mass_kg, and
+// (n, 3) position_m, velocity_m_s, angular_velocity_rad_s.
+py::dict particles_of(const augur::dem::State& s) {
+  const augur::dem::Particles& P = s.particles;
+  const auto n = static_cast<py::ssize_t>(P.size());
+  auto vec3 = [n](const std::vector<augur::Vec3>& v) {
+    py::array_t<double> a({n, py::ssize_t{3}});
+    auto m = a.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const augur::Vec3& x = v[static_cast<std::size_t>(i)];
+      m(i, 0) = x.x, m(i, 1) = x.y, m(i, 2) = x.z;
+    }
+    return a;
+  };
+  py::dict d;
+  d["time_s"] = s.time_s;
+  d["step"] = s.step;
+  d["id"] = py::array_t<std::int64_t>(n, P.id.data());
+  d["material"] = py::array_t<std::int32_t>(n, P.material.data());
+  d["radius_m"] = py::array_t<double>(n, P.radius.data());
+  d["mass_kg"] = py::array_t<double>(n, P.mass.data());
+  d["position_m"] = vec3(P.x);
+  d["velocity_m_s"] = vec3(P.v);
+  d["angular_velocity_rad_s"] = vec3(P.omega);
+  return d;
+}
+
 // Runs c with the GIL released.  Python's SIGINT handler only flags the signal: the progress
 // observer (every 0.1 s) takes the GIL back and lets Python look; a KeyboardInterrupt stops the
 // run after its step (with its checkpoint when it writes a folder), and is raised once it returned.
 Result run_case(const Case& c, std::optional<double> end_s, int threads, std::optional<std::string> out, bool overwrite,
-                bool progress, bool quiet) {
+                bool progress, bool quiet, py::object on_snapshot) {
   Case run = c;
   if (end_s) {
     char b[40];
@@ -102,8 +130,22 @@ Result run_case(const Case& c, std::optional<double> end_s, int threads, std::op
   ctl.log = quiet ? nullptr : stderr;
   ctl.stop = [&interrupted] { return interrupted; };
   ctl.progress_interval_s = 0.1;
+  // a snapshot observer that raises stops the run; its exception is raised once run() returned
+  bool raised = false;
+  if (!on_snapshot.is_none())
+    ctl.on_snapshot = [&](const augur::dem::State& s) {
+      if (raised) return;
+      py::gil_scoped_acquire gil;
+      try {
+        on_snapshot(particles_of(s));
+      } catch (py::error_already_set& e) {
+        e.restore();  // kept as Python's error indicator until run() returns
+        raised = interrupted = true;
+      }
+    };
   ctl.on_progress = [&](const augur::app::Progress& p) {
     py::gil_scoped_acquire gil;
+    if (raised) return;
     if (PyErr_CheckSignals() != 0) {
       PyErr_Clear();
       interrupted = true;
@@ -117,6 +159,7 @@ Result run_case(const Case& c, std::optional<double> end_s, int threads, std::op
     py::gil_scoped_release nogil;
     r = augur::app::run(run, ctl);
   }
+  if (raised) throw py::error_already_set();
   if (interrupted) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
     throw py::error_already_set();
@@ -152,8 +195,11 @@ PYBIND11_MODULE(augur, m) {
            "every parameter: path, value, unit, expected (bounds), given, line")
       .def("run", &run_case, py::arg("end_s") = py::none(), py::arg("threads") = 1, py::arg("out") = py::none(),
            py::arg("overwrite") = false, py::arg("progress") = false, py::arg("quiet") = false,
+           py::arg("on_snapshot") = py::none(),
            "Runs the case (end_s replaces time.end_s; out: also write the run folder, overwrite: replace an earlier run "
-           "there) and returns its Result");
+           "there) and returns its Result.  on_snapshot(p) is called at every snapshot (output.snapshot_interval_s, the "
+           "first state and the last) with a dict of numpy arrays: time_s, step, id, material, radius_m, mass_kg, and "
+           "(n, 3) position_m, velocity_m_s, angular_velocity_rad_s; an exception it raises stops the run and is raised");
 
   py::class_<Result>(m, "Result", "What a run gave: summary and series")
       .def_property_readonly("status", [](const Result& r) { return std::string(augur::app::name(r.status())); })

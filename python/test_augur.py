@@ -1,7 +1,8 @@
 """The augur Python module (ctest runs it with /usr/bin/python3 and PYTHONPATH set to the build's
 python/ folder): a case changed by path, a run in process equal bitwise to the same run through
 the command line and through C++ (tests/test_case.cpp), numpy series, the summary, the GIL
-released during a run, and Ctrl-C stopping a run cleanly."""
+released during a run, Ctrl-C stopping a run cleanly, and the particles of every snapshot
+handed to an observer in memory."""
 import csv
 import json
 import os
@@ -115,8 +116,38 @@ def gil_released_and_ctrl_c(tmp):
         check(json.load(f)["status"] == "interrupted", "and says it was interrupted")
 
 
+def snapshots_in_memory(tmp):
+    path = os.path.join(tmp, "small.yaml")
+    with open(path, "w") as f:
+        f.write(SMALL)
+    seen = []
+    r = augur.Case(path, ["output.snapshot_interval_s=0.002"]).run(threads=1, on_snapshot=seen.append)
+    times = [p["time_s"] for p in seen]
+    # snapshots fall on whole steps (dt = 1.99701e-5 s here), the last on the run's end
+    check(len(seen) == 5 and times[0] == 0 and np.allclose(np.diff(times[:4]), 0.002, rtol=0.01) and times[-1] >= 0.006,
+          "on_snapshot sees the first state, every snapshot and the last (%s)" % times)
+    last = seen[-1]
+    check(last["position_m"].shape == (300, 3) and last["velocity_m_s"].shape == (300, 3) and len(last["id"]) == 300,
+          "as numpy arrays, (n, 3) for vectors")
+    check(np.allclose(last["mass_kg"], 1000 * 4 / 3 * np.pi * last["radius_m"] ** 3, rtol=1e-12), "with each particle's mass")
+    ke = 0.5 * np.sum(last["mass_kg"][:, None] * last["velocity_m_s"] ** 2)
+    check(abs(ke - r.series["kinetic_energy_J"][-1]) <= 1e-9 * max(ke, 1e-30) + 1e-15,
+          "the last snapshot is the run's final state (kinetic energy %.6e against the series' %.6e)" % (ke, r.series["kinetic_energy_J"][-1]))
+    check(r.state_hash == augur.Case(path).run(threads=1).state_hash, "an observer does not change the run")
+
+    def fail(p):
+        if p["time_s"] > 0.001:
+            raise RuntimeError("observer failed")
+    try:
+        augur.Case(path, ["output.snapshot_interval_s=0.002"]).run(threads=1, on_snapshot=fail, quiet=True)
+        check(False, "an exception in on_snapshot stops the run")
+    except RuntimeError as e:
+        check(str(e) == "observer failed", "an exception in on_snapshot stops the run and is raised: " + str(e))
+
+
 with tempfile.TemporaryDirectory() as tmp:
     parameters_by_path()
     same_as_the_command_line(tmp)
+    snapshots_in_memory(tmp)
     gil_released_and_ctrl_c(tmp)
 sys.exit(1 if failures else 0)
