@@ -28,7 +28,11 @@ std::vector<TwoBody> standard_two_body_cases(double diameter_m) {
   const double r = 0.5 * diameter_m, gap = 1e-4;
   const Vec3 above{0.03, 0.06, kPlaneZ + r + gap};  // over the inside of a triangle
   using F = TwoBody::Figure;
-  return {{"pair head-on, 1 m/s: e", {{0.05, 0.05, 0.05}, {0.05, 0.05, 0.05 + 2 * r + gap}}, {{0, 0, 0.5}, {0, 0, -0.5}}, {}, false, 400, F::restitution, {}},
+  const std::vector<Vec3> pair{{0.05, 0.05, 0.05}, {0.05, 0.05, 0.05 + 2 * r + gap}};
+  return {{"pair head-on, 1 m/s: e", pair, {{0, 0, 0.5}, {0, 0, -0.5}}, {}, false, 400, F::restitution, {}},
+          // symmetric: each sphere ends with the same spin (LIGGGHTS's is read as their sum over two)
+          {"pair 45 deg, (0.5, 0, 0.5) and (-0.5, 0, -0.5) m/s: the lower's rebound v_x (m/s), omega_y (rad/s)", pair,
+           {{0.5, 0, 0.5}, {-0.5, 0, -0.5}}, {}, false, 400, F::rebound, {}},
           {"mesh head-on, 1 m/s: e", {above}, {{0, 0, -1}}, {}, true, 400, F::restitution, {}},
           {"mesh 45 deg, (1, 0, -1) m/s: rebound v_x (m/s), omega_y (rad/s)", {above}, {{1, 0, -1}}, {}, true, 400, F::rebound, {}}};
 }
@@ -129,7 +133,7 @@ TwoBodyOut two_body_liggghts(const TwoBodyMaterial& mat, const TwoBody& tb, cons
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& r : rows) {
     o.v.push_back(r.second);
-    o.w.push_back({0, rows.size() == 1 ? wy : 0, 0});
+    o.w.push_back({0, wy / static_cast<double>(rows.size()), 0});  // one sphere, or a symmetric pair
   }
   o.ok = true;
   return o;

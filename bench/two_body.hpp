@@ -39,7 +39,8 @@ struct TwoBody {
   Vec3 gravity;               // none unless given (rolling)
 };
 
-// The standard set: pair head-on 1 m/s, sphere on the mesh head-on 1 m/s and at 45 deg (1, 0, -1) m/s.
+// The standard set: pair head-on 1 m/s and at 45 deg (relative (1, 0, 1) m/s), sphere on the mesh
+// head-on 1 m/s and at 45 deg (1, 0, -1) m/s.
 std::vector<TwoBody> standard_two_body_cases(double diameter_m);
 
 struct TwoBodyOut {

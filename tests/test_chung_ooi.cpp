@@ -361,6 +361,40 @@ void expect_gross_sliding(const PairSetup& s, double vn) {
   }
 }
 
+// An independent integration of the contact model test 6 assumes, written from its
+// equations and not from dem/contact (a sphere of mass m, radius R on a rigid plane):
+//   Hertz   F_n = 4/3 E* sqrt(R) delta^{3/2} + c_n v_n,   S_n = 2 E* a,  a = sqrt(R delta)
+//   Mindlin F_t = -S_t xi - c_t u,  S_t = ratio_t S_n  (ratio_t = 4 G*/E* = 2(1-nu)/(2-nu), Mindlin's)
+//           xi' = u while it sticks; at |F_t| > mu F_el, F_t = mu F_el and xi = -F_t/S_t
+//   dashpots c = -2 sqrt(5/6) beta sqrt(S m), beta = ln e / sqrt(ln^2 e + pi^2)
+//   u' = F_t (1/m + R^2/I) = 3.5 F_t / m (u: the contact point's tangential speed)
+// by symplectic Euler at t_c/20000, ten times finer than Augur's step (t_c/200000
+// changes beta by < 2e-4).  Returns beta = -u'/Vst.
+double test6_reference_beta(const Definition& d, double ratio_t, double chi, double vn) {
+  const double nu = d.mat.poisson_ratio, E_star = d.mat.youngs_modulus_Pa / (1 - nu * nu), R = d.radius;
+  const double m = sphere_mass(d.mat.density_kg_m3, R);
+  const double beta = std::log(d.e) / std::sqrt(std::log(d.e) * std::log(d.e) + kPi * kPi), kd = 2 * std::sqrt(5.0 / 6);
+  const double dt = hertz_impact(E_star, R, m, vn).t_c / 20000;
+  const double vst = 3.5 * d.mu * (1 + d.e) * vn / chi;
+  double delta = 0, v = vn, xi = 0, u = vst;
+  while (true) {
+    delta += v * dt;
+    if (delta <= 0) break;
+    const double a = std::sqrt(R * delta), s_n = 2 * E_star * a, s_t = ratio_t * s_n;
+    const double f_el = 4.0 / 3.0 * E_star * a * delta;
+    const double f_n = f_el - kd * beta * std::sqrt(s_n * m) * v;
+    xi += u * dt;
+    double f_t = -s_t * xi + kd * beta * std::sqrt(s_t * m) * u;
+    if (std::fabs(f_t) > d.mu * f_el) f_t = std::copysign(d.mu * f_el, f_t), xi = -f_t / s_t;
+    v -= f_n / m * dt;
+    u += 3.5 * f_t / m * dt;
+  }
+  return -u / vst;
+}
+
+// Mindlin's ratio of tangential to normal stiffness on a rigid plane, 4 G*/E* = 2(1 - nu)/(2 - nu)
+double mindlin_ratio(double nu) { return 2 * (1 - nu) / (2 - nu); }
+
 }  // namespace
 
 // Test 6: constant normal velocity 0.2 m/s, varying spin, mu = 0.4, e = 0.5.
@@ -390,26 +424,39 @@ TEST(ChungOoi, Test6_ImpactVaryingSpin) {
         EXPECT_NEAR(tan_recoil, y, 0.01 * x) << material << " tan " << x;
       }
     }
-    // The digitised curve (Test 6).  Gross sliding (chi <= 1): +/-3 % of full
-    // scale (beta spans -0.9..0.1, so 0.03).  Micro-slip (chi > 1): the curve
-    // depends on the ratio of tangential to normal stiffness (Poisson's ratio)
-    // and on the tangential dashpot, which the README flags as unverified for
-    // test 6 (material values) and which codes implement differently; there
-    // +/-0.08 (measured up to 0.072 at chi = 24 for the Al alloy; the nylon
-    // row has another Poisson ratio than the figure, so it is checked on the
-    // trend only) and the trend: a positive maximum 0.05..0.2 for
-    // 1.2 <= chi <= 2.1, a sign change between chi = 2.3 and 3.7, then
-    // beta decreasing and negative.
-    double beta_max = -1, last = 1, chi_zero = -1;
+    // The digitised curve (Test 6), and the model itself.
+    // - Augur against the independent integration of its own model (above) at every
+    //   digitised chi, gross sliding and micro-slip: within 0.005 (1/2 % of the impulse
+    //   ratio; measured up to 2.1e-3, at chi = 24, from the step t_c/2000).  A tangential stiffness
+    //   5 % off moves beta by up to 0.03 in micro-slip.
+    // - Gross sliding (chi <= 1) against the digitised curve: +/-3 % of full scale
+    //   (beta spans -0.9..0.1, so 0.03; its digitisation scatter is 0.016 about beta = chi - 1).
+    // - Micro-slip (chi > 1) against the digitised curve: a known difference of the
+    //   figure's model, not of the integration.  With Mindlin's S_t/S_n = 2(1-nu)/(2-nu)
+    //   = 0.80 at the table's nu = 0.33 Augur is off by up to 0.071 (chi = 24); the
+    //   same integration with S_t/S_n = 0.90 follows the whole digitised curve to 0.012,
+    //   its digitisation scatter (a scan in steps of 0.01: best at 0.90-0.91, 0.029 at
+    //   0.86 and 0.93).  So the figure's code had a stiffer tangential spring: Mindlin's
+    //   ratio at nu = 0.18, or another material than the table's (whose values the
+    //   definitions file marks unverified against the paper).  Checked for the Al alloy;
+    //   the nylon row (nu = 0.4) is not the figure's material and follows the trend only.
+    // - The trend: a positive maximum 0.05..0.2 for 1.2 <= chi <= 2.1, a sign change
+    //   between chi = 2.3 and 3.7, then beta decreasing and negative.
+    const double ratio = mindlin_ratio(d.mat.poisson_ratio);
+    double beta_max = -1, last = 1, chi_zero = -1, off_mindlin = 0, off_stiffer = 0, off_augur = 0;
     for (std::size_t row = 0; row < dig.rows.size(); ++row) {
       if (dig.str(row, "series") != "Sphere vs rigid surface (Test 6)") continue;
       const double chi = dig.num(row, "chi=3.5*mu*(1+e)*Vcn/Vst"), y = dig.num(row, "beta=-V'st/Vst");
-      const double beta = test6_beta(s, chi, vn);
-      std::printf("test 6 %s digitised chi %.3f: beta %.4f vs %.4f\n", material.c_str(), chi, beta, y);
+      const double beta = test6_beta(s, chi, vn), ref = test6_reference_beta(d, ratio, chi, vn);
+      std::printf("test 6 %s digitised chi %.3f: beta %.4f, the model integrated %.4f (%+.1e), digitised %.4f\n",
+                  material.c_str(), chi, beta, ref, beta - ref, y);
+      EXPECT_NEAR(beta, ref, 0.005) << material << " chi " << chi;
+      off_augur = std::max(off_augur, std::fabs(beta - ref));
       if (chi <= 1) {
         EXPECT_NEAR(beta, y, 0.03) << material << " chi " << chi;
       } else if (material == "aluminium alloy") {
-        EXPECT_NEAR(beta, y, 0.08) << material << " chi " << chi;
+        off_mindlin = std::max(off_mindlin, std::fabs(beta - y));
+        off_stiffer = std::max(off_stiffer, std::fabs(test6_reference_beta(d, 0.90, chi, vn) - y));
       }
       if (chi >= 1.2 && chi <= 2.1) beta_max = std::max(beta_max, beta);
       if (chi > 2.1) {
@@ -418,6 +465,13 @@ TEST(ChungOoi, Test6_ImpactVaryingSpin) {
       if (chi_zero < 0 && chi > 1.2 && beta < 0) chi_zero = chi;
       last = beta;
     }
+    std::printf("test 6 %s: Augur within %.1e of its model integrated", material.c_str(), off_augur);
+    if (material == "aluminium alloy") {
+      std::printf("; micro-slip off the digitised curve by up to %.4f (S_t/S_n %.3f, Mindlin's), %.4f with S_t/S_n 0.90",
+                  off_mindlin, ratio, off_stiffer);
+      EXPECT_LT(off_stiffer, 0.02) << "the figure's stiffer tangential spring explains the micro-slip difference";
+    }
+    std::printf("\n");
     EXPECT_GT(beta_max, 0.05) << material;
     EXPECT_LT(beta_max, 0.2) << material;
     EXPECT_GT(chi_zero, 2.3) << material;
