@@ -46,7 +46,8 @@ class Case {
   void set(const std::string& key, const std::string& value);
   // The value at a key path as the loader read it (given or default); throws ScenarioError if no such parameter.
   const ScenarioParam& param(const std::string& key) const;
-  // the key path an alias stands for (other keys as given)
+  // the key path an alias stands for, with named list elements numbered (materials[steel] ->
+  // materials[1]: numbered_key_path, app/scenario.hpp); other keys as given
   std::string resolve(const std::string& key) const;
   const std::vector<ScenarioParam>& params() const { return sc_->params; }
   const std::vector<std::string>& overrides() const { return overrides_; }

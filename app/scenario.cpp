@@ -14,6 +14,7 @@
 #include <set>
 #include <limits>
 #include <sstream>
+#include <utility>
 #include <variant>
 
 #include "app/strict_yaml.hpp"
@@ -636,11 +637,76 @@ StepBound step_bound(const dem::Model& m, double min_radius, double impact_speed
 }
 
 // Applies "a.b[2].c=value" to the document.
+// numbered_key_path on a parsed scenario; `what` starts each message ("--set KEY")
+std::string numbered_path(const YAML::Node& root, const std::string& key, const std::string& what) {
+  std::string out;
+  // the node the path has reached (undefined past a key the file does not have); moved on with
+  // reset(): a YAML::Node's operator= would write into the node it refers to
+  YAML::Node n;
+  n.reset(root);
+  auto move_to = [&n](const YAML::Node& next) {  // (a missing key's node is invalid: reset refuses it)
+    n.reset(next.IsDefined() ? next : YAML::Node(YAML::NodeType::Undefined));
+  };
+  std::string name;  // the key being read between dots
+  auto step_key = [&] {
+    if (name.empty()) return;
+    move_to(n.IsDefined() && n.IsMap() ? std::as_const(n)[name] : YAML::Node(YAML::NodeType::Undefined));
+    name.clear();
+  };
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    const char c = key[i];
+    if (c != '[') {
+      if (c == '.') step_key();
+      else name += c;
+      out += c;
+      continue;
+    }
+    step_key();
+    const auto close = key.find(']', i);
+    if (close == std::string::npos) return out + key.substr(i);  // the loader's parse refuses it
+    const std::string idx = key.substr(i + 1, close - i - 1);
+    std::size_t k = 0;
+    if (!idx.empty() && idx.find_first_not_of("0123456789") == std::string::npos) {
+      k = idx.size() <= 6 ? static_cast<std::size_t>(std::stoul(idx)) : 0;
+    } else {
+      if (idx.empty()) return out + key.substr(i);
+      const std::string list = key.substr(0, i);
+      if (!n.IsDefined() || !n.IsSequence())
+        throw ScenarioError(what + ": '" + list + "' is not a list of the scenario, so it has no element named '" + idx + "'");
+      // an interaction pair "a,b" (either order), else an element's name
+      const auto comma = idx.find(',');
+      const std::string a = idx.substr(0, comma), b = comma == std::string::npos ? "" : idx.substr(comma + 1);
+      std::string names;
+      bool found = false;
+      for (std::size_t e = 0; e < n.size() && !found; ++e) {
+        const YAML::Node el = std::as_const(n)[e];
+        if (!el.IsMap()) continue;
+        if (comma == std::string::npos && el["name"] && el["name"].IsScalar()) {
+          names += (names.empty() ? "" : ", ") + el["name"].Scalar();
+          if (el["name"].Scalar() == idx) k = e, found = true;
+        } else if (comma != std::string::npos && el["materials"] && el["materials"].IsSequence() && el["materials"].size() == 2) {
+          const std::string m0 = el["materials"][0].Scalar(), m1 = el["materials"][1].Scalar();
+          names += (names.empty() ? "" : "; ") + m0 + "," + m1;
+          if ((m0 == a && m1 == b) || (m0 == b && m1 == a)) k = e, found = true;
+        }
+      }
+      if (!found)
+        throw ScenarioError(what + ": no element of '" + list + "' is named '" + idx + "'; " +
+                            (names.empty() ? "its elements have no names: give the index, e.g. " + list + "[0]"
+                                           : "the names there: " + names));
+    }
+    move_to(n.IsDefined() && n.IsSequence() && k < n.size() ? std::as_const(n)[k] : YAML::Node(YAML::NodeType::Undefined));
+    out += "[" + (idx.find_first_not_of("0123456789") == std::string::npos ? idx : std::to_string(k)) + "]";
+    i = close;
+  }
+  return out;
+}
+
 void apply_override(YAML::Node root, const std::string& kv, Source& src) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ScenarioError("--set " + kv + ": expected key.path=value, e.g. --set time.end_s=0.5");
-  const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+  const std::string key = numbered_path(root, kv.substr(0, eq), "--set " + kv.substr(0, eq)), value = kv.substr(eq + 1);
   // split into names and indices
   std::vector<std::variant<std::string, std::size_t>> parts;
   std::string cur;
@@ -1657,6 +1723,17 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse_scenario(ss.str(), path, overrides);
+}
+
+std::string numbered_key_path(const std::string& scenario_text, const std::string& key) {
+  if (key.find('[') == std::string::npos) return key;
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(scenario_text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(key + ": the scenario is not YAML: " + e.msg);
+  }
+  return numbered_path(doc, key, key);
 }
 
 std::string fill_location(const Scenario& s, std::size_t k) {

@@ -105,6 +105,14 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 // Same from text (`path` only names the source in messages; mesh files resolve relative to its folder).
 Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
 
+// A key path whose list elements are named instead of numbered, turned into the numbered
+// path the loader reads and `augur params` lists: an element of a list by its `name:`
+// (materials[steel].density_kg_m3 -> materials[1].density_kg_m3, walls[screw].params.pitch_m),
+// an interaction pair by its two materials in either order (interactions.pairs[grains,steel].friction).
+// Numbered elements and keys without brackets come back as given.  `scenario_text` is the
+// scenario's YAML; a name that no element has throws ScenarioError, naming the names there are.
+std::string numbered_key_path(const std::string& scenario_text, const std::string& key);
+
 // Location of fill k for messages ("file:line: fill[k]").
 std::string fill_location(const Scenario& s, std::size_t k);
 

@@ -42,7 +42,8 @@ then writes DIR/sweep.csv and DIR/sweep.json (the varied values and each case's 
 flow, status) and DIR/mass_flow_vs_speed.png, DIR/power_vs_speed.png
 (scripts/plot_sweep.py with /usr/bin/python3).
 
-  KEY      any --set key (e.g. time.end_s, materials[0].density_kg_m3) or an alias:
+  KEY      any --set key (e.g. time.end_s, materials[0].density_kg_m3, materials[grains].density_kg_m3)
+           or an alias:
            screw.rpm      the driven shaft's target speed (machine.drive.rpm of the ideal speed
                           source, machine.drive.starter.shaft_rpm of a VFD-fed induction motor)
            screw.pitch_m  the pitch of the driven screw wall (walls[k].params.pitch_m)
@@ -283,7 +284,14 @@ std::vector<std::string> parse_sweep_values(const std::string& spec, const std::
 }
 
 std::string resolve_sweep_key(const std::string& scenario_text, const std::string& key, const std::string& arg) {
-  if (key.rfind("screw.", 0) != 0) return key;
+  if (key.rfind("screw.", 0) != 0) {
+    try {
+      return numbered_key_path(scenario_text, key);  // materials[steel] -> materials[1]
+    } catch (const ScenarioError& e) {
+      if (arg == key) throw;
+      bad(arg, e.what());
+    }
+  }
   YAML::Node doc;
   try {
     doc = YAML::Load(scenario_text);

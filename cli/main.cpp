@@ -50,7 +50,8 @@ ParaView), DIR/series.csv, DIR/summary.json (layout: docs/output_schema.md).
 options:
   --out DIR          output folder (default: runs/<scenario name>)
   --set key=value    replace a scenario value before validation, e.g. --set time.end_s=0.5
-                     or --set materials[0].poisson_ratio=0.25 (repeatable)
+                     or --set materials[0].poisson_ratio=0.25; a list element by its name too:
+                     --set materials[grains].poisson_ratio=0.25 (repeatable)
   --threads N        threads of the step (default: the cores not busy with other processes,
                      sampled from /proc/stat at the start); same scenario, seed and thread
                      count give bitwise-identical results, however the threads are scheduled

@@ -50,6 +50,9 @@ def parameters_by_path():
     check(c["machine.drive.rpm"] == 45.0, "an alias sets its parameter")
     c["materials[0].density_kg_m3"] = 1100
     check(c["materials[0].density_kg_m3"] == 1100.0, "a parameter set by path reads back")
+    c["materials[grains].density_kg_m3"] = 1150
+    check(c["materials[0].density_kg_m3"] == 1150.0 and c["interactions.pairs[steel,grains].friction"] == 0.4,
+          "a list element by its name, a pair by its materials")
     before = c["machine.gearbox.ratio"]
     try:
         c["machine.gearbox.ratio"] = -2

@@ -7,6 +7,8 @@
 // runs in one process (the debug preset's LeakSanitizer finds what they leak).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -25,6 +27,8 @@ using augur::app::Result;
 using augur::app::RunControl;
 using augur::app::RunStatus;
 using augur::app::ScenarioError;
+using augur::app::Scenario;
+using augur::app::load_scenario;
 
 namespace {
 
@@ -143,6 +147,56 @@ TEST(Case, ParametersByPath) {
   EXPECT_EQ(c.param("materials[0].poisson_ratio").value, "0.3");
   EXPECT_THROW(c.param("materials[0].frobnication"), ScenarioError);
   EXPECT_THROW(c.set("tiem.end_s", "1"), ScenarioError);
+}
+
+// A list element by its name: materials[steel], walls[screw], fill[...], an interaction pair by
+// its materials in either order; the same parameter as by its index, set and read, through
+// Case::set/param and --set; an unknown name is refused with the names there are.
+TEST(Case, ListElementsByName) {
+  const std::string file = std::string(AUGUR_SOURCE_DIR) + "/scenarios/screw_conveyor.yaml";
+  Case c = Case::load(file);
+  EXPECT_EQ(c.resolve("materials[steel].density_kg_m3"), "materials[1].density_kg_m3");
+  EXPECT_EQ(c.resolve("walls[screw].params.pitch_m"), "walls[0].params.pitch_m");
+  EXPECT_EQ(c.resolve("interactions.pairs[steel,grains].friction"), "interactions.pairs[0].friction");
+  EXPECT_EQ(c.resolve("interactions.pairs[grains,steel].friction"), "interactions.pairs[0].friction");
+  EXPECT_EQ(c.resolve("materials[1].density_kg_m3"), "materials[1].density_kg_m3");
+  EXPECT_EQ(&c.param("walls[trough].smooth_angle_deg"), &c.param("walls[1].smooth_angle_deg"));
+  EXPECT_EQ(c.param("materials[steel].density_kg_m3").value, "7800");
+
+  c.set("interactions.pairs[grains,steel].friction", "0.3");
+  EXPECT_EQ(c.param("interactions.pairs[0].friction").value, "0.3");
+  EXPECT_EQ(c.scenario().model.materials.interaction(0, 1).friction, 0.3);
+  // one override per parameter, however it was named
+  c.set("walls[screw].params.pitch_m", "0.05");
+  c.set("walls[0].params.pitch_m", "0.055");
+  c.set("interactions.pairs[0].friction", "0.35");
+  EXPECT_EQ(c.param("interactions.pairs[steel,grains].friction").value, "0.35");
+  const std::vector<std::string> want = {"walls[0].params.pitch_m=0.055", "interactions.pairs[0].friction=0.35"};
+  EXPECT_EQ(c.overrides(), want);
+  // --set (parse_scenario's overrides) takes names too, and names the key it was given in a bad value's message
+  const Scenario by_name = load_scenario(file, {"materials[grains].density_kg_m3=1100"});
+  EXPECT_EQ(by_name.model.materials.material(0).density_kg_m3, 1100);
+  try {
+    (void)load_scenario(file, {"materials[grains].poisson_ratio=0.7"});
+    ADD_FAILURE() << "a Poisson ratio of 0.7 was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set materials[0].poisson_ratio"), std::string::npos) << e.what();
+  }
+  for (const std::string bad : {"materials[granite].density_kg_m3", "interactions.pairs[grains,granite].friction",
+                                "time[x].end_s"}) {
+    try {
+      c.set(bad, "1");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const ScenarioError& e) {
+      std::printf("%s: %s\n", bad.c_str(), e.what());
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  try {
+    c.set("materials[granite].density_kg_m3", "1");
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("the names there: grains, steel"), std::string::npos) << e.what();
+  }
 }
 
 // Every committed scenario: its text as run (scenario.yaml of a run folder) loads to the same
