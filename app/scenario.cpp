@@ -1441,6 +1441,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
       d.finish();
     }
     m.materials.set_all_interactions(dflt);
+    std::map<std::pair<int, int>, std::string> given;  // each pair once: a second would silently win
     for (Obj& p : inter.list("pairs")) {
       const YAML::Node names = p.node("materials");
       if (!names.IsSequence() || names.size() != 2) p.fail("materials", "two material names [a, b]");
@@ -1449,6 +1450,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
         id[k] = names[k].IsScalar() ? m.materials.find(names[k].Scalar()) : -1;
         if (id[k] < 0) p.fail("materials", "two names defined under materials");
       }
+      const auto [at, fresh] = given.emplace(std::minmax(id[0], id[1]), p.path());
+      if (!fresh) p.fail("materials", "a pair not given already (" + at->second + " sets the same two materials)");
       m.materials.set_interaction(id[0], id[1], read_interaction(p, dflt, m.contact, false));
       p.finish();
     }

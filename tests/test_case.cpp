@@ -173,7 +173,7 @@ TEST(Case, ListElementsByName) {
   EXPECT_EQ(c.param("interactions.pairs[steel,grains].friction").value, "0.35");
   const std::vector<std::string> want = {"walls[0].params.pitch_m=0.055", "interactions.pairs[0].friction=0.35"};
   EXPECT_EQ(c.overrides(), want);
-  // --set (parse_scenario's overrides) takes names too, and names the key it was given in a bad value's message
+  // --set (parse_scenario's overrides) takes names too; a bad value's message names the numbered key
   const Scenario by_name = load_scenario(file, {"materials[grains].density_kg_m3=1100"});
   EXPECT_EQ(by_name.model.materials.material(0).density_kg_m3, 1100);
   try {
@@ -196,6 +196,23 @@ TEST(Case, ListElementsByName) {
     c.set("materials[granite].density_kg_m3", "1");
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("the names there: grains, steel"), std::string::npos) << e.what();
+  }
+  // a pair given twice is refused (the second would win, and a path by name would find the first)
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string twice = text.str();
+  const std::string pair = "    - {materials: [grains, steel], friction: 0.4}\n";
+  ASSERT_NE(twice.find(pair), std::string::npos);
+  twice.insert(twice.find(pair) + pair.size(), "    - {materials: [steel, grains], friction: 0.5}\n");
+  try {
+    (void)augur::app::parse_scenario(twice, file);
+    ADD_FAILURE() << "a pair given twice was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("interactions.pairs[1].materials: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected a pair not given already (interactions.pairs[0] sets the same two materials)"),
+              std::string::npos)
+        << e.what();
   }
 }
 
