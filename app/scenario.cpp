@@ -636,7 +636,6 @@ StepBound step_bound(const dem::Model& m, double min_radius, double impact_speed
   return b;
 }
 
-// Applies "a.b[2].c=value" to the document.
 // numbered_key_path on a parsed scenario; `what` starts each message ("--set KEY")
 std::string numbered_path(const YAML::Node& root, const std::string& key, const std::string& what) {
   std::string out;
@@ -702,6 +701,7 @@ std::string numbered_path(const YAML::Node& root, const std::string& key, const 
   return out;
 }
 
+// Applies "a.b[2].c=value" (or a.b[name].c=value) to the document.
 void apply_override(YAML::Node root, const std::string& kv, Source& src) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos || eq == 0)
