@@ -212,6 +212,10 @@ class Runner {
         if (!snap) record(false, false, true);  // the state that failed, for a look in ParaView
         break;
       }
+      if (rest_s_) {  // time.stop_at_rest: the bed has come to rest, the run is done
+        if (!snap) record(false, false, true);
+        break;
+      }
       const auto now = clock::now();
       const double wall = std::chrono::duration<double>(now - t0).count();
       if (ctl_.on_progress && (std::chrono::duration<double>(now - last_progress).count() > ctl_.progress_interval_s || last)) {
@@ -275,6 +279,9 @@ class Runner {
           static_cast<long long>(failure_->step), failure_->time_s, failure_->check.c_str(), failure_->reason.c_str(),
           also.c_str(), where.c_str());
     }
+    if (s.came_to_rest_s)
+      say(ctl_.log, "augur: came to rest at t = %.6g s (rms speed below %.3g m/s for %.3g s); the run is done\n",
+          *s.came_to_rest_s, sc_.stop_at_rest->rms_speed_m_s, sc_.stop_at_rest->hold_s);
     if (s.status == RunStatus::interrupted) {
       if (writes())
         say(ctl_.log, "augur: interrupted at step %lld; checkpoint written. Continue with: augur run --resume %s\n",
@@ -308,6 +315,12 @@ class Runner {
     col("step", "1", [&s] { return static_cast<double>(s.step); });
     col("particles", "1", [&s] { return static_cast<double>(s.particles.size()); });
     col("kinetic_energy_J", "J", [this] { return row_.e.kinetic_translational_J; });
+    if (sc_.stop_at_rest)  // the rest criterion's channel
+      col("rms_speed_m_s", "m/s", [&s] {
+        double sum = 0;
+        for (const Vec3& v : s.particles.v) sum += norm2(v);
+        return s.particles.size() ? std::sqrt(sum / static_cast<double>(s.particles.size())) : 0.0;
+      });
     col("rotational_energy_J", "J", [this] { return row_.e.kinetic_rotational_J; });
     col("potential_energy_J", "J", [this] { return row_.e.gravitational_J; });
     col("elastic_energy_J", "J", [this] { return row_.e.elastic_J; });
@@ -442,6 +455,20 @@ class Runner {
     if (first) first_row_ = v;
     if (!failure_) failure_ = check_health(v);
     table_.rows.push_back(std::move(v));
+    if (sc_.stop_at_rest && !rest_s_) rest_s_ = came_to_rest();
+  }
+
+  // time.stop_at_rest: the time of the last row if the rms speed was below the threshold at
+  // every row of the last hold_s, all after after_s; read from the table alone (a resumed run
+  // decides as the uninterrupted one)
+  std::optional<double> came_to_rest() const {
+    const RestCriterion& c = *sc_.stop_at_rest;
+    const std::size_t t = col_index_.at("time_s"), v = col_index_.at("rms_speed_m_s");
+    const double now = table_.rows.back()[t];
+    if (now - c.hold_s < c.after_s || sim_->state().particles.size() == 0) return std::nullopt;
+    for (auto row = table_.rows.rbegin(); row != table_.rows.rend() && (*row)[t] >= now - c.hold_s; ++row)
+      if (!((*row)[v] < c.rms_speed_m_s)) return std::nullopt;
+    return now;
   }
 
   // The health checks of this row (app/health.hpp).
@@ -548,6 +575,7 @@ class Runner {
     u.contact_model = dem::describe(sc_.model.contact);
     u.step = s.step;
     u.simulated_time_s = s.time_s;
+    u.came_to_rest_s = rest_s_;
     u.time_step_s = sc_.model.dt_s;
     u.rayleigh_time_s = b.rayleigh_time_s;
     u.hertz_contact_time_s = b.contact_time_s;
@@ -830,6 +858,7 @@ class Runner {
   std::vector<SeriesColumn> cols_;
   RowContext row_;
   io::SeriesTable table_;                  // every row of the run (after --resume: the kept ones too)
+  std::optional<double> rest_s_;           // time.stop_at_rest met at this time
   std::vector<std::string> col_names_;     // the names of cols_, and each one's index
   std::map<std::string, std::size_t> col_index_;
   std::vector<double> first_row_;          // the run's first row: the start of the health check's energy balance
@@ -853,6 +882,16 @@ std::string shipped_file(const std::string& rel) {
   if (!fs::exists(rel)) return (fs::path(AUGUR_SOURCE_DIR) / rel).string();
 #endif
   return rel;
+}
+
+void plot_folder(const std::string& script_rel, const std::string& dir, const char* who) {
+  const std::string script = shipped_file(script_rel);
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "'";
+  if (!fs::exists(script) || !fs::exists("/usr/bin/python3")) {
+    std::fprintf(stderr, "%s: plots: run %s\n", who, cmd.c_str());
+    return;
+  }
+  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "%s: the plotting script failed: %s\n", who, cmd.c_str());
 }
 
 namespace {
@@ -1044,9 +1083,11 @@ RunControl cli_control(const RunOptions& opt) {
 
 }  // namespace
 
-Result run_cli(const Scenario& sc, const RunOptions& opt) {
+Result run_cli(const Scenario& sc, const RunOptions& opt, std::function<void(const dem::State&)> on_snapshot) {
   StopSignalScope signals;
-  return run_in_process(sc, cli_control(opt), "");
+  RunControl ctl = cli_control(opt);
+  ctl.on_snapshot = std::move(on_snapshot);
+  return run_in_process(sc, ctl, "");
 }
 
 int run_scenario(const Scenario& sc, const RunOptions& opt) { return run_cli(sc, opt).exit_code(); }

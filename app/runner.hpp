@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "app/case.hpp"
@@ -37,13 +38,17 @@ struct RunOptions {
 // A file shipped with Augur (assets/, scripts/): REL under the working directory when it
 // exists there, else the source tree's copy.
 std::string shipped_file(const std::string& rel);
+// Runs the shipped plotting script `script_rel` (scripts/...) on `dir` with /usr/bin/python3; when
+// it cannot, says on stderr (prefixed by `who`) what to run.  Plots never change an exit code.
+void plot_folder(const std::string& script_rel, const std::string& dir, const char* who);
 
 // h:mm:ss of a duration in seconds ("--:--" when not finite or negative): progress lines and ETAs
 std::string clock_text(double s);
 
 // The command-line shell over run() (app/case.hpp): SIGINT / SIGTERM stop the run with a
 // checkpoint, and the progress line goes to stderr.
-Result run_cli(const Scenario& sc, const RunOptions& opt);
+// on_snapshot: RunControl::on_snapshot (the lab measures the last state).
+Result run_cli(const Scenario& sc, const RunOptions& opt, std::function<void(const dem::State&)> on_snapshot = {});
 int run_scenario(const Scenario& sc, const RunOptions& opt);  // run_cli(...).exit_code()
 
 // The fills placed as a run places them, without a step (augur check): what run refuses, check

@@ -440,7 +440,7 @@ dem::WallMotion read_motion(Obj& w) {
   dem::WallMotion m;
   if (!w.has("motion")) return m;
   Obj o = w.child("motion", true);
-  const std::string type = o.choice("type", "fixed", {"fixed", "rotate", "translate", "external"});
+  const std::string type = o.choice("type", "fixed", {"fixed", "rotate", "translate", "external", "load"});
   m.start_s = o.num("start_s", 0.0, "a time >= 0 (s)", non_negative);
   if (type == "rotate") {
     m.kind = dem::WallMotion::Kind::rotate;
@@ -455,6 +455,14 @@ dem::WallMotion read_motion(Obj& w) {
     m.velocity_m_s = o.vec3("velocity_m_s", {}, true);
   } else if (type == "external") {
     m.kind = dem::WallMotion::Kind::external;
+  } else if (type == "load") {
+    // a lid pressed by a force: free along its axis, held across it (dem::WallMotion::Kind::load)
+    m.kind = dem::WallMotion::Kind::load;
+    m.axis = o.direction("axis", {}, true);
+    m.force_N = o.num("force_N", "the normal load > 0 (N) pressing the wall along axis", positive);
+    m.max_speed_m_s = o.num("max_speed_m_s", "the servo's top speed > 0 (m/s), reached when the force is off by force_N",
+                            positive);
+    m.ramp_s = o.num("ramp_s", 0.0, "a time >= 0 (s) over which the load rises from 0 (0: at once)", non_negative);
   }
   o.finish();
   return m;
@@ -1357,6 +1365,87 @@ void read_screw(Obj& root, Scenario& sc, const std::vector<MeshOrigin>& meshes) 
 }
 }  // namespace
 
+// The lab: section (augur lab): the bulk-density test's vessel, the repose test's base.
+void read_lab(Obj& root, Scenario& sc) {
+  if (!root.has("lab")) return;
+  Obj l = root.child("lab", true);
+  sc.lab.line = l.line();
+  const Vec3 g = sc.model.gravity_m_s2;
+  const bool has_g = norm(g) > 0;
+  const Vec3 up = has_g ? -1.0 / norm(g) * g : Vec3{0, 0, 1};
+  if (l.has("bulk_density")) {
+    Obj b = l.child("bulk_density", true);
+    Obj v = b.child("vessel", true);
+    lab::Vessel ves;
+    ves.base_centre_m = v.vec3("base_m", {}, true);
+    ves.axis = v.direction("axis", up);
+    if (has_g && dot(ves.axis, up) < 0.999)
+      v.fail("axis", "the vessel's axis pointing up, against gravity (within 2.5 degrees): the rim is level");
+    ves.radius_m = v.num("radius_m", "the vessel's inner radius > 0 (m)", positive);
+    ves.height_m = v.num("height_m", "the rim's height above the base > 0 (m)", positive);
+    const Vec3 top = ves.base_centre_m + ves.height_m * ves.axis;
+    if (!sc.model.domain.contains(ves.base_centre_m) || !sc.model.domain.contains(top))
+      v.fail("base_m", "a vessel inside the domain (its base and rim centre)");
+    v.finish();
+    b.finish();
+    sc.lab.bulk_density = ves;
+  }
+  if (l.has("repose")) {
+    Obj r = l.child("repose", true);
+    if (!has_g) r.fail("base", "a heap needs gravity (the base is level, across it)");
+    Obj base = r.child("base", true);
+    lab::HeapBase hb;
+    hb.up = up;
+    hb.centre_m = base.vec3("centre_m", {}, true);
+    hb.radius_m = base.num("radius_m", "the base disc's radius > 0 (m)", positive);
+    if (!sc.model.domain.contains(hb.centre_m)) base.fail("centre_m", "a base centre inside the domain");
+    base.finish();
+    hb.sectors = static_cast<int>(r.integer("sectors", 16, 3, 360));
+    hb.fit_from = r.num("fit_from", hb.fit_from, "a fraction in [0, 1) of the base radius", [](double x) { return x >= 0 && x < 1; });
+    const double from = hb.fit_from;
+    hb.fit_to = r.num("fit_to", hb.fit_to, "a fraction of the base radius in (fit_from, 1.5]",
+                      [from](double x) { return x > from && x <= 1.5; });
+    r.finish();
+    sc.lab.repose = hb;
+  }
+  if (l.has("shear")) {
+    Obj r = l.child("shear", true);
+    ShearLab sh;
+    auto wall = [&](const std::string& key) {
+      const std::string name = r.str(key, "", true);
+      for (std::size_t w = 0; w < sc.model.walls.size(); ++w)
+        if (sc.model.walls[w].name == name) return w;
+      r.fail(key, "the name of a wall of the scenario");
+    };
+    sh.plate_wall = wall("plate");
+    sh.plate = sc.model.walls[sh.plate_wall].name;
+    const dem::Wall& plate = sc.model.walls[sh.plate_wall];
+    const dem::WallMotion& pm = plate.motion;
+    if (plate.kind != dem::Wall::Kind::plane || pm.kind != dem::WallMotion::Kind::translate || norm(pm.velocity_m_s) == 0 ||
+        std::fabs(dot(pm.velocity_m_s, plate.normal)) > 1e-9 * norm(pm.velocity_m_s))
+      r.fail("plate", "a plane wall with motion: {type: translate, velocity_m_s: ...} in its own plane (the sheared plate)");
+    sh.box.normal = plate.normal;
+    sh.box.speed_m_s = norm(pm.velocity_m_s);
+    sh.box.direction = (1.0 / sh.box.speed_m_s) * pm.velocity_m_s;
+    sh.box.start_s = pm.start_s;
+    const std::size_t lid = wall("lid");
+    sh.lid = sc.model.walls[lid].name;
+    if (sc.model.walls[lid].motion.kind != dem::WallMotion::Kind::load)
+      r.fail("lid", "a wall with motion: {type: load, axis: ..., force_N: ..., max_speed_m_s: ...}: a shear box needs a normal load");
+    sh.load_N = sc.model.walls[lid].motion.force_N;
+    sh.box.area_m2 = r.num("area_m2", "the box's cross-section > 0 (m^2): the normal stress is F_N / area_m2", positive);
+    sh.box.at_m = r.num("at_displacement_m", sh.box.at_m, "a displacement > 0 (m) of the second reading (the paper: 10 % of the box)",
+                        positive);
+    sh.box.smooth_m = r.num("smooth_m", sh.box.smooth_m, "a displacement > 0 (m) over which the curve is averaged", positive);
+    const double travel = sh.box.speed_m_s * (sc.end_s - sh.box.start_s);
+    if (travel < sh.box.at_m)
+      r.fail("at_displacement_m", "a displacement the plate reaches by time.end_s (it travels " + number_text(travel) + " m)");
+    r.finish();
+    sc.lab.shear = sh;
+  }
+  l.finish();
+}
+
 Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
   Source src{path, {}, {}};
   check_nesting(text, path);
@@ -1656,6 +1745,16 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     const double end = sc.end_s;
     sc.steady_from_s = t.num("steady_from_s", 0.5 * end, "a start of the steady-state window in [0, end_s) (s)",
                              [end](double x) { return x >= 0 && x < end; });
+    if (t.has("stop_at_rest")) {
+      Obj r = t.child("stop_at_rest", true);
+      RestCriterion c;
+      c.rms_speed_m_s = r.num("rms_speed_m_s", "an rms particle speed > 0 (m/s): below it the bed is at rest", positive);
+      c.hold_s = r.num("hold_s", "a time > 0 (s) for which the rms speed must stay below rms_speed_m_s", positive);
+      c.after_s = r.num("after_s", 0.0, "a time in [0, end_s) (s) before which the run does not stop (the pour's end)",
+                        [end](double x) { return x >= 0 && x < end; });
+      r.finish();
+      sc.stop_at_rest = c;
+    }
     t.finish();
   }
 
@@ -1671,6 +1770,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     sc.model.energy_tally = o.boolean("energy_balance", false);
     o.finish();
   }
+
+  read_lab(root, sc);
 
   // health: a run that breaks a limit ends "failed" (app/health.hpp)
   {

@@ -18,6 +18,7 @@
 #include "app/sensors.hpp"
 #include "coupling/dem_shaft_exchange.hpp"
 #include "dem/model.hpp"
+#include "lab/measure.hpp"
 #include "machine/drive.hpp"
 #include "machine/shaft_train.hpp"
 
@@ -75,6 +76,30 @@ struct ScenarioParam {
   int line = 0;          // line in the file (0: default or override)
 };
 
+// time.stop_at_rest: the run ends, completed, once the bed has come to rest: the particles'
+// rms speed below rms_speed_m_s at every series row for hold_s, all of it after after_s.
+struct RestCriterion {
+  double rms_speed_m_s = 0;
+  double hold_s = 0;
+  double after_s = 0;
+};
+
+// lab.shear: the walls of the direct shear box and how its curve is read.
+struct ShearLab {
+  std::string plate, lid;  // wall names: the plate the sample is sheared over, the lid under load
+  std::size_t plate_wall = 0;
+  lab::ShearBox box;
+  double load_N = 0;       // the lid's applied normal load
+};
+
+// The lab: section: the vessel or base a lab test measures (augur lab, app/lab.hpp).
+struct LabSpec {
+  std::optional<lab::Vessel> bulk_density;  // lab.bulk_density.vessel
+  std::optional<lab::HeapBase> repose;      // lab.repose
+  std::optional<ShearLab> shear;            // lab.shear
+  int line = 0;                             // of the lab: key (0: none)
+};
+
 struct Scenario {
   std::string path;        // file as given (messages)
   std::string text;        // the YAML text after --set overrides (stored in the output)
@@ -87,6 +112,7 @@ struct Scenario {
   double steady_from_s = 0;           // steady-state window [steady_from_s, end_s] of the summary means (default end_s / 2)
   double snapshot_interval_s = 0;     // particle snapshots (0: first and last only)
   double series_interval_s = 0;       // time-series rows
+  std::optional<RestCriterion> stop_at_rest;  // time.stop_at_rest: end once at rest (before end_s)
   StepBound step_bound;
   std::optional<MachineSpec> machine;  // a motor-driven shaft coupled to one wall
   std::vector<double> bulk_density_kg_m3;  // per material (default 0.6 x density_kg_m3)
@@ -96,6 +122,7 @@ struct Scenario {
   HealthLimits health;                     // the health: section: when a run has gone wrong
   std::vector<SensorSpec> sensors;         // the sensors: section (app/sensors.hpp)
   std::vector<int> sensor_lines;           // source line of each (messages)
+  LabSpec lab;                             // the lab: section
   std::vector<ScenarioParam> params;       // every scalar the loader read, in reading order
 };
 

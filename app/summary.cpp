@@ -174,6 +174,7 @@ JsonValue to_json(const Summary& s) {
       {"contact_model", s.contact_model},
       {"step", s.step},
       {"simulated_time_s", s.simulated_time_s},
+      {"came_to_rest_s", s.came_to_rest_s ? JsonValue(*s.came_to_rest_s) : JsonValue(nullptr)},
       {"time_step_s", s.time_step_s},
       {"rayleigh_time_s", s.rayleigh_time_s},
       {"hertz_contact_time_s", s.hertz_contact_time_s},

@@ -118,6 +118,7 @@ struct Summary {
   std::string contact_model;  // dem::describe(ContactModelSpec): the pieces and the Coulomb limit
   std::int64_t step = 0;
   double simulated_time_s = 0, time_step_s = 0;
+  std::optional<double> came_to_rest_s;  // time.stop_at_rest ended the run at this time (nullopt: it ran to end_s)
   double rayleigh_time_s = 0, hertz_contact_time_s = 0, time_step_bound_s = 0;
   double wall_time_s = 0, steps_per_s = 0, particle_steps_per_s = 0;
   std::int64_t particles = 0, pair_contacts = 0, wall_contacts = 0, neighbour_list_builds = 0;

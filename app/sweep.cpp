@@ -245,17 +245,6 @@ void write_table(const fs::path& out, const std::string& scenario, const std::ve
                                                             {"cases", rows}});
 }
 
-// The plotting script: ./scripts/plot_sweep.py, else the one of the source tree.
-void make_plots(const fs::path& out) {
-  const fs::path script = shipped_file("scripts/plot_sweep.py");
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out.string() + "'";
-  if (!fs::exists(script) || !fs::exists("/usr/bin/python3")) {
-    std::fprintf(stderr, "augur sweep: plots: run %s\n", cmd.c_str());
-    return;
-  }
-  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "augur sweep: the plotting script failed: %s\n", cmd.c_str());
-}
-
 }  // namespace
 
 std::vector<std::string> parse_sweep_values(const std::string& spec, const std::string& arg) {
@@ -501,7 +490,7 @@ int sweep_command(const std::vector<std::string>& a) {
   write_table(dir, scenario, sets, axes, cases);
   std::fprintf(stderr, "augur sweep: wrote %s and %s\n", (dir / "sweep.csv").c_str(), (dir / "sweep.json").c_str());
   if (stop_requested()) return kExitInterrupted;
-  if (plots) make_plots(dir);
+  if (plots) plot_folder("scripts/plot_sweep.py", dir.string(), "augur sweep");
   for (const SweepCase& c : cases)
     if (c.exit_code != 0) return kExitFailed;
   return kExitOk;

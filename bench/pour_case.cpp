@@ -7,7 +7,7 @@
 #include <string>
 
 #include "dem/rng.hpp"
-#include "dem/sphere_hash.hpp"
+#include "lab/measure.hpp"
 
 namespace augur::bench {
 
@@ -98,32 +98,18 @@ dem::Model pour_model(const PourCase& c) {
 }
 
 PourBed measure_pour(const PourCase& c, const std::vector<Vec3>& x) {
+  lab::Vessel v;  // the lab's vessel (lab/measure.hpp): the wall's radius, the rim's height
+  v.radius_m = c.cylinder_radius_m;
+  v.height_m = c.rim_height_m;
+  const lab::VesselFill f = lab::measure_vessel(v, x, std::vector<double>(x.size(), 0.5 * c.diameter_m),
+                                                std::vector<double>(x.size(), c.particle_mass_kg()));
   PourBed b;
-  const double d = c.diameter_m, r = 0.5 * d, R = c.cylinder_radius_m;
-  double below_m3 = 0;  // sphere volume below the rim
-  for (const Vec3& p : x) {
-    const bool inside = p.x * p.x + p.y * p.y <= R * R && p.z >= 0;
-    b.in_cylinder += inside;
-    b.below_rim += inside && p.z < c.rim_height_m;
-    const double h = std::clamp(c.rim_height_m - (p.z - r), 0.0, d);  // the cap's height below the rim
-    below_m3 += inside ? std::numbers::pi * h * h * (3 * r - h) / 3 : 0.0;
-  }
-  b.bulk_density_kg_m3 = static_cast<double>(b.below_rim) * c.particle_mass_kg() / c.cylinder_volume_m3();
-  b.bulk_density_by_volume_kg_m3 = c.density_kg_m3 * below_m3 / c.cylinder_volume_m3();
-  b.bulk_solid_fraction = b.bulk_density_kg_m3 / c.density_kg_m3;
-  // interior: the share of a point grid inside a sphere
-  dem::SphereHash spheres(d);
-  for (const Vec3& p : x) spheres.add(p, r);
-  const double h = 0.1 * d, ri = R - 2 * d, z0 = 2 * d, z1 = c.rim_height_m - 2 * d;
-  std::int64_t total = 0, solid = 0;
-  for (double z = z0 + 0.5 * h; z < z1; z += h)
-    for (double y = -ri + 0.5 * h; y < ri; y += h)
-      for (double xx = -ri + 0.5 * h; xx < ri; xx += h) {
-        if (xx * xx + y * y > ri * ri) continue;
-        ++total;
-        solid += spheres.overlaps({xx, y, z}, 0);
-      }
-  b.interior_solid_fraction = total > 0 ? static_cast<double>(solid) / static_cast<double>(total) : 0;
+  b.bulk_density_kg_m3 = f.bulk_density_kg_m3;
+  b.bulk_density_by_volume_kg_m3 = f.bulk_density_by_volume_kg_m3;
+  b.bulk_solid_fraction = f.solid_fraction;
+  b.interior_solid_fraction = f.interior_solid_fraction;
+  b.below_rim = f.below_rim;
+  b.in_cylinder = f.in_vessel;
   return b;
 }
 

@@ -64,7 +64,7 @@ std::int64_t pour_steps(const PourCase& c, const std::vector<PouredParticle>& po
 // the case's Coulomb cap (total, as LAMMPS, unless changed), EPSD rolling
 dem::Model pour_model(const PourCase& c);
 
-// What the bed is, measured the same way for every code:
+// What the bed is, measured the same way for every code (lab::measure_vessel, lab/measure.hpp):
 //   bulk density    the mass whose centres lie below the rim over the cylinder's volume (a
 //                   strike-off: a particle whose centre is above the rim is swept off)
 //   by volume       the mass inside the cylinder's volume, each sphere's part below the rim

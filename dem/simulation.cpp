@@ -241,7 +241,29 @@ double Simulation::drift(int& leaving) {
 }
 
 void Simulation::move_walls() {
-  for (std::size_t w = 0; w < model_.walls.size(); ++w) prescribe_motion(model_.walls[w], state_.walls[w], state_.time_s);
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) {
+    WallState& s = state_.walls[w];
+    if (model_.walls[w].motion.kind == WallMotion::Kind::load)
+      s.X_WB.p += model_.dt_s * s.v_WBo;  // drift; its kick is push_loaded_walls()
+    else
+      prescribe_motion(model_.walls[w], state_.walls[w], state_.time_s);
+  }
+}
+
+// A servo lid, after the forces of the step: its speed along the axis for the next step is set by
+// the force error at this step's positions, max_speed x (target + the particles' force along the
+// axis) / force_N within +-max_speed.  The stable gain is max_speed / force_N < 2 / (k dt) for
+// the bed's stiffness k; first order, it settles without oscillating.  Only the wall's velocity
+// carries the force to the next step, so a state restored from a checkpoint continues exactly.
+void Simulation::push_loaded_walls() {
+  for (std::size_t w = 0; w < model_.walls.size(); ++w) {
+    const WallMotion& m = model_.walls[w].motion;
+    if (m.kind != WallMotion::Kind::load) continue;
+    WallState& s = state_.walls[w];
+    const double pushed = w < report_.wall_loads.size() ? dot(report_.wall_loads[w].force_N, m.axis) : 0.0;
+    const double error = (m.applied_force_N(state_.time_s) + pushed) / m.force_N;
+    s.v_WBo = (m.max_speed_m_s * std::clamp(error, -1.0, 1.0)) * m.axis;
+  }
 }
 
 double Simulation::wall_displacement_bound() const {
@@ -312,6 +334,7 @@ void Simulation::step() {
   // once, so that the state between steps (energies, checkpoints, a coupled wall
   // moved before the next step) has valid lists, as after any step
   if (remove_crossed()) refresh_forces();
+  push_loaded_walls();
 }
 
 double Simulation::particle_mass_kg() const {

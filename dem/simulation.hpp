@@ -84,6 +84,7 @@ class Simulation {
   // particle is now outside the domain or inside an outlet (the sinks' scan, fused)
   double drift(int& leaving);
   void move_walls();
+  void push_loaded_walls();
   void remove_sinks(int leaving);
   bool remove_crossed();
   void feed_inlets();

@@ -53,6 +53,7 @@ void prescribe_motion(const Wall& w, WallState& s, double t) {
   switch (m.kind) {
     case WallMotion::Kind::fixed:
     case WallMotion::Kind::external:
+    case WallMotion::Kind::load:  // Simulation::move_walls: it needs the particles' force
       return;
     case WallMotion::Kind::rotate:
       set_rotation(s, m.axis_point_m, m.axis, m.omega_rad_s * tau, t >= m.start_s ? m.omega_rad_s : 0.0);

@@ -23,14 +23,26 @@ struct WallMotion {
     fixed,      // never moves
     rotate,     // constant angular speed about a fixed axis
     translate,  // constant velocity
-    external    // pose and twist set by a coupled model (machine/, coupling/)
+    external,   // pose and twist set by a coupled model (machine/, coupling/)
+    load        // a servo lid: moves along `axis` only, so that the particles' force on it is force_N
   };
   Kind kind = Kind::fixed;
   Vec3 axis_point_m;          // rotate: a point on the axis (world)
-  Vec3 axis{0, 0, 1};         // rotate: unit axis, right-handed
+  Vec3 axis{0, 0, 1};         // rotate: unit axis, right-handed; load: the unit direction of the applied force
   double omega_rad_s = 0;     // rotate: angular speed
   Vec3 velocity_m_s;          // translate
   double start_s = 0;         // motion begins at this time
+  // load: the target force ramps linearly from 0 at start_s to force_N at start_s + ramp_s; the
+  // wall's speed along axis is max_speed_m_s x (target - the particles' resistance) / force_N,
+  // clipped to +-max_speed_m_s (Simulation::push_loaded_walls): a proportional servo, as
+  // LIGGGHTS's servo walls, first order and so without the bouncing of a lid with a mass
+  double force_N = 0;
+  double max_speed_m_s = 0;
+  double ramp_s = 0;
+  double applied_force_N(double t) const {
+    if (t < start_s) return 0;
+    return ramp_s > 0 && t < start_s + ramp_s ? force_N * (t - start_s) / ramp_s : force_N;
+  }
 };
 
 // a mesh wall's smooth angle (Wall::smooth_angle_deg), degrees

@@ -3,7 +3,9 @@
 # flat disc of radius 60 mm (15 diameters); what spills over the rim falls into
 # an outlet below.  The heap's surface is fitted all around by
 # docs/validation/repose_heap.py, which runs this case over the friction, the
-# rolling friction and the rolling law and plots the angle against mu.
+# rolling friction and the rolling law and plots the angle against mu;
+#   augur lab repose scenarios/lab/repose_heap.yaml
+# fits it in C++ (lab/measure.hpp, the same fit) over three seeds.
 augur: 1
 name: repose_heap
 seed: 20261218
@@ -31,6 +33,12 @@ inlets:
 outlets:
   - name: spill
     region: {box: {lo_m: [-0.12, -0.12, -0.04], hi_m: [0.12, 0.12, -0.02]}}
+lab:
+  repose:
+    base: {centre_m: [0, 0, 0], radius_m: 0.060}
+    sectors: 16
+    fit_from: 0.25      # the fitted band of the slope, fractions of the base radius
+    fit_to: 0.85
 output:
   snapshot_interval_s: 0.2
   series_interval_s: 0.01
