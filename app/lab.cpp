@@ -57,7 +57,7 @@ Exit 0 when every run completed, 1 if one failed (the message says which), 2 on 
 130 when interrupted (the finished seeds are kept in lab.csv).
 )";
 
-enum class Test { bulk_density, repose, shear };
+using Test = LabTest;
 
 struct Stats {
   double mean = 0, stdev = 0, stderr_ = 0;
@@ -264,49 +264,35 @@ void write_results(const fs::path& out, Test test, const Scenario& sc, const std
 
 }  // namespace
 
-int lab_command(const std::vector<std::string>& args) {
-  Args a(args, "augur lab");
-  if (a.help()) {
-    std::fputs(kLabHelp, stdout);
-    return kExitOk;
-  }
-  const std::vector<std::string> sets = a.values("--set");
-  const int seeds = a.integer("--seeds", 3, 1, 1000);
-  const std::optional<std::string> out_arg = a.value("--out");
-  if (out_arg && out_arg->empty()) throw ArgsError("--out '': expected a folder (leave --out out for runs/lab/<scenario name>)");
-  RunOptions opt;
-  opt.threads = a.integer("--threads", 1, 1, 1024);
-  opt.overwrite = a.flag("--overwrite");
-  opt.progress = !a.flag("--quiet");
-  const std::vector<std::string> pos = a.positional(2);
-  if (pos.size() < 2) throw ArgsError("give a test and a scenario: augur lab bulk-density|repose SCENARIO.yaml (see augur lab --help)");
-  Test test;
-  if (pos[0] == "bulk-density")
-    test = Test::bulk_density;
-  else if (pos[0] == "repose")
-    test = Test::repose;
-  else if (pos[0] == "shear")
-    test = Test::shear;
-  else
-    throw ArgsError("unknown lab test '" + pos[0] + "': expected bulk-density, repose or shear (see augur lab --help)");
+std::optional<LabTest> lab_test_named(std::string_view name) {
+  if (name == "bulk-density" || name == "bulk_density") return LabTest::bulk_density;
+  if (name == "repose") return LabTest::repose;
+  if (name == "shear") return LabTest::shear;
+  return std::nullopt;
+}
 
-  const Case base = Case::load(pos[1], sets);
-  const Scenario& sc = base.scenario();
+void need_lab_section(LabTest test, const Scenario& sc, const std::string& file) {
   if (test == Test::bulk_density && !sc.lab.bulk_density)
-    throw ScenarioError(pos[1] + ": lab.bulk_density: the scenario has no measuring vessel; expected lab: {bulk_density: "
+    throw ScenarioError(file + ": lab.bulk_density: the scenario has no measuring vessel; expected lab: {bulk_density: "
                         "{vessel: {base_m: [x, y, z], radius_m: R, height_m: H}}} (docs/scenario_format.md, "
                         "scenarios/lab/bulk_density.yaml)");
   if (test == Test::repose && !sc.lab.repose)
-    throw ScenarioError(pos[1] + ": lab.repose: the scenario has no heap base; expected lab: {repose: {base: "
+    throw ScenarioError(file + ": lab.repose: the scenario has no heap base; expected lab: {repose: {base: "
                         "{centre_m: [x, y, z], radius_m: R}}} (docs/scenario_format.md, scenarios/lab/repose_heap.yaml)");
   if (test == Test::shear && !sc.lab.shear)
-    throw ScenarioError(pos[1] + ": lab.shear: the scenario has no shear box; expected lab: {shear: {plate: WALL, lid: WALL, "
+    throw ScenarioError(file + ": lab.shear: the scenario has no shear box; expected lab: {shear: {plate: WALL, lid: WALL, "
                         "area_m2: A}} with the plate translating in its plane and the lid under motion: {type: load} "
                         "(docs/scenario_format.md, scenarios/lab/shear_box.yaml)");
-  const fs::path out = out_arg.value_or("runs/lab/" + sc.name);
+}
+
+LabOutcome run_lab(LabTest test, const Case& base, int seeds, RunOptions opt, const std::string& out_dir) {
+  const Scenario& sc = base.scenario();
+  need_lab_section(test, sc, sc.path);
+  const fs::path out = out_dir;
   if (fs::exists(out / "lab.json") && !opt.overwrite)
     throw ArgsError(out.string() + " holds an earlier lab run (lab.json); --overwrite replaces it, or give another --out");
   fs::create_directories(out);
+  LabOutcome outcome;
 
   std::vector<SeedRun> runs;
   int exit = kExitOk;
@@ -365,12 +351,15 @@ int lab_command(const std::vector<std::string>& args) {
     runs.push_back(std::move(r));
     write_results(out, test, sc, runs, false);
   }
-  if (runs.empty()) return exit;
+  outcome.exit = exit;
+  outcome.seeds_done = runs.size();
+  if (runs.empty()) return outcome;
   write_results(out, test, sc, runs, exit == kExitOk && static_cast<int>(runs.size()) == seeds);
   auto result = [&](const char* what, const char* unit, int digits, auto value) {
     std::vector<double> v;
     for (const SeedRun& r : runs) v.push_back(value(r));
     const Stats s = stats(v);
+    (std::isnan(outcome.value) ? outcome.value : outcome.value_at) = s.mean;
     if (v.size() > 1)
       std::printf("%s: %.*f +- %.*f %s (standard error over %zu seeds; standard deviation %.*f)\n", what, digits, s.mean,
                   digits, s.stderr_, unit, v.size(), digits, s.stdev);
@@ -393,7 +382,31 @@ int lab_command(const std::vector<std::string>& args) {
   std::printf("results: %s/lab.json, lab.csv, %s, lab.png\n", out.c_str(), table);
   std::fflush(stdout);
   plot_folder("scripts/plot_lab.py", out.string(), "augur lab");
-  return exit;
+  return outcome;
+}
+
+int lab_command(const std::vector<std::string>& args) {
+  Args a(args, "augur lab");
+  if (a.help()) {
+    std::fputs(kLabHelp, stdout);
+    return kExitOk;
+  }
+  const std::vector<std::string> sets = a.values("--set");
+  const int seeds = a.integer("--seeds", 3, 1, 1000);
+  const std::optional<std::string> out_arg = a.value("--out");
+  if (out_arg && out_arg->empty()) throw ArgsError("--out '': expected a folder (leave --out out for runs/lab/<scenario name>)");
+  RunOptions opt;
+  opt.threads = a.integer("--threads", 1, 1, 1024);
+  opt.overwrite = a.flag("--overwrite");
+  opt.progress = !a.flag("--quiet");
+  const std::vector<std::string> pos = a.positional(2);
+  if (pos.size() < 2) throw ArgsError("give a test and a scenario: augur lab bulk-density|repose SCENARIO.yaml (see augur lab --help)");
+  const std::optional<LabTest> test = lab_test_named(pos[0]);
+  if (!test) throw ArgsError("unknown lab test '" + pos[0] + "': expected bulk-density, repose or shear (see augur lab --help)");
+
+  const Case base = Case::load(pos[1], sets);
+  need_lab_section(*test, base.scenario(), pos[1]);
+  return run_lab(*test, base, seeds, opt, out_arg.value_or("runs/lab/" + base.scenario().name)).exit;
 }
 
 }  // namespace augur::app

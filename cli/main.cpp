@@ -18,6 +18,7 @@
 #include "app/sweep.hpp"
 #include "app/size.hpp"
 #include "app/lab.hpp"
+#include "app/calibrate.hpp"
 #include "io/run_output.hpp"
 #include "bench/bench.hpp"
 #include "dem/team.hpp"
@@ -249,7 +250,9 @@ constexpr Command kCommands[] = {
     {"params", "SCENARIO.yaml list every parameter: key path, value, unit, source, bounds (augur params --help)", cmd_params},
     {"sweep", "SCENARIO.yaml run a parameter study, --vary KEY=a:b:step ... (augur sweep --help)", augur::app::sweep_command},
     {"size", "SCENARIO.yaml  size the drive motor and gearbox of a conveyor (augur size --help)", augur::app::size_command},
-    {"lab", "TEST SCENARIO  the lab tests: bulk-density, repose (augur lab --help)", augur::app::lab_command},
+    {"lab", "TEST SCENARIO  the lab tests: bulk-density, repose, shear (augur lab --help)", augur::app::lab_command},
+    {"calibrate", "TARGETS.yaml fit a material to lab targets by running the lab tests (augur calibrate --help)",
+     augur::app::calibrate_command},
     {"bench", "<case>        benchmarks side by side with LAMMPS and LIGGGHTS: settle, screw, perlite, threads "
               "(augur bench --help)", cmd_bench},
     {"mesh", "              generate screws and housings, inspect mesh and CAD files (augur mesh --help)",

@@ -501,3 +501,72 @@ TEST(LabShear, CurveOfKnownForces) {
   b.at_m = 0.2;
   EXPECT_TRUE(std::isnan(augur::lab::measure_shear(b, t, f).phi_at));
 }
+
+// augur calibrate on the small vessel: a bulk-density target met by the particle density, the
+// finished runs reused when run again, a target out of the range's reach named with the nearest
+// value found (exit 1), a bad targets file refused with file:line:key (exit 2).
+TEST(LabCalibrate, MeetsABulkDensityTargetAndResumes) {
+  const fs::path d = scratch("calibrate");
+  const std::string augur = std::string(AUGUR_BINARY_DIR) + "/app/augur";
+  std::string text = kDrop;
+  text.replace(text.find("  step_s: 2.0e-5"), 16, "  rayleigh_fraction: 0.2");  // the step follows the density
+  text.replace(text.find("  - {name: box"), std::string::npos, "");
+  text.replace(text.find("  hi_m: [0.02, 0.02, 0.03]\nwalls"), 26, "  hi_m: [0.02, 0.02, 0.06]");
+  text += "  - {name: floor, type: plane, material: grains, point_m: [0, 0, 0], normal: [0, 0, 1]}\n"
+          "  - {name: vessel, type: cylinder, material: grains, axis_point_m: [0.01, 0.01, 0], axis: [0, 0, 1], radius_m: 0.008}\n"
+          "fill:\n  - name: bed\n    region: {cylinder: {base_m: [0.01, 0.01, 0.002], axis: [0, 0, 1], radius_m: 0.007, height_m: 0.05}}\n"
+          "    count: 400\n    material: grains\n    size: {diameter_m: 0.002}\n"
+          "output:\n  snapshot_interval_s: 0\n  series_interval_s: 0.002\n"
+          "lab:\n  bulk_density:\n    vessel: {base_m: [0.01, 0.01, 0], radius_m: 0.008, height_m: 0.012}\n";
+  std::ofstream(d / "vessel.yaml") << text;
+  auto targets = [&](double value, const std::string& range) {
+    std::ofstream(d / "targets.yaml") << "augur_calibrate: 1\nname: tiny\ntargets:\n  - test: bulk_density\n    scenario: vessel.yaml\n"
+                                         "    value: " << value << "\n    adjust: {key: \"materials[grains].density_kg_m3\", " << range << "}\n";
+  };
+  auto rc = [&](const std::string& args) {
+    const int s = std::system((augur + " calibrate " + args + " --quiet >" + (d / "out.txt").string() + " 2>&1").c_str());
+    return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  };
+  targets(450, "min: 600, max: 1500");
+  const std::string out = (d / "cal").string();
+  ASSERT_EQ(rc((d / "targets.yaml").string() + " --out " + out), 0) << slurp(d / "out.txt");
+  const std::string js = slurp(d / "cal" / "calibration.json");
+  EXPECT_NE(js.find("\"status\": \"met\""), std::string::npos) << js;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(js, m, std::regex(R"re("lab_runs": (\d+))re")));
+  const int runs = std::stoi(m[1].str());
+  EXPECT_LE(runs, 6) << "the first step is proportional (rho_b = phi rho_p): a few runs meet 2 %";
+  // the last run met the target at the value calibrated.yaml holds
+  const std::string cal = slurp(d / "cal" / "calibrated.yaml");
+  ASSERT_TRUE(std::regex_search(cal, m, std::regex(R"re(materials\[0\]\.density_kg_m3: ([0-9.e+]+))re"))) << cal;
+  const double rho_p = std::stod(m[1].str());
+  EXPECT_GT(rho_p, 600);
+  EXPECT_LT(rho_p, 1000) << "450 kg/m3 of bulk at a solid fraction of about 0.5";
+  EXPECT_NE(slurp(d / "cal" / "calibrated" / "vessel.yaml").find("density_kg_m3: " + m[1].str()), std::string::npos);
+  // run again: every run is reused, none is run
+  ASSERT_EQ(rc((d / "targets.yaml").string() + " --out " + out), 0) << slurp(d / "out.txt");
+  const std::string again = slurp(d / "out.txt");
+  int reused = 0;
+  for (std::size_t at = again.find("(reused)"); at != std::string::npos; at = again.find("(reused)", at + 1)) ++reused;
+  EXPECT_EQ(reused, runs) << again;
+  EXPECT_EQ(again.find("augur lab: seed"), std::string::npos) << again;
+  // an edited scenario (another restitution): nothing is reused
+  std::string edited = text;
+  edited.replace(edited.find("restitution: 0.3"), 16, "restitution: 0.35");
+  std::ofstream(d / "vessel.yaml") << edited;
+  ASSERT_EQ(rc((d / "targets.yaml").string() + " --out " + out), 0) << slurp(d / "out.txt");
+  EXPECT_NE(slurp(d / "out.txt").find("they are not reused"), std::string::npos) << slurp(d / "out.txt");
+  EXPECT_EQ(slurp(d / "out.txt").find("(reused)"), std::string::npos);
+  // out of reach: the nearest value found, exit 1
+  targets(2000, "min: 600, max: 1500");
+  EXPECT_EQ(rc((d / "targets.yaml").string() + " --out " + (d / "far").string()), 1) << slurp(d / "out.txt");
+  EXPECT_NE(slurp(d / "out.txt").find("out of reach"), std::string::npos) << slurp(d / "out.txt");
+  EXPECT_NE(slurp(d / "out.txt").find("nearest value found"), std::string::npos);
+  // bad files: an empty range, an unknown key
+  targets(450, "min: 900, max: 900");
+  EXPECT_EQ(rc((d / "targets.yaml").string() + " --out " + (d / "bad").string()), 2);
+  EXPECT_NE(slurp(d / "out.txt").find("targets.yaml:7: targets[0].adjust.max"), std::string::npos) << slurp(d / "out.txt");
+  targets(450, "min: 600, max: 1500, step: 3");
+  EXPECT_EQ(rc((d / "targets.yaml").string() + " --out " + (d / "bad").string()), 2);
+  EXPECT_NE(slurp(d / "out.txt").find("targets[0].adjust.step: unknown key"), std::string::npos) << slurp(d / "out.txt");
+}
