@@ -120,6 +120,24 @@ void only_keys(const std::string& file, const YAML::Node& map, const std::string
     }
 }
 
+std::string num17(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+// a scalar parameter's value; a parameter that is not a number (a choice, a file) is refused
+double value_of(const Case& c, const std::string& key) {
+  const std::string v = c.param(key).value;
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used == v.size() && std::isfinite(x)) return x;
+  } catch (const std::exception&) {
+  }
+  throw ScenarioError(key + " is '" + v + "': not a number, it cannot be adjusted");
+}
+
 Plan read_plan(const std::string& path) {
   if (auto why = scenario_file_error(path)) throw ScenarioError(*why);
   std::ifstream in(path);
@@ -142,10 +160,12 @@ Plan read_plan(const std::string& path) {
   p.path = path;
   p.name = scalar(path, root, "name", "", "a name", false);
   if (p.name.empty()) p.name = fs::path(path).stem().string();
-  p.seeds = static_cast<int>(number(path, root, "seeds", "", "seeds per lab run, an integer in [1, 100]", 1.0));
-  if (p.seeds < 1 || p.seeds > 100) fail(path, root["seeds"], "seeds", "expected an integer in [1, 100]");
-  p.max_runs = static_cast<int>(number(path, root, "max_runs", "", "lab runs in all, an integer in [1, 1000]", 15.0));
-  if (p.max_runs < 1 || p.max_runs > 1000) fail(path, root["max_runs"], "max_runs", "expected an integer in [1, 1000]");
+  const double seeds = number(path, root, "seeds", "", "seeds per lab run, an integer in [1, 100]", 1.0);
+  if (seeds != std::floor(seeds) || seeds < 1 || seeds > 100) fail(path, root["seeds"], "seeds", "expected an integer in [1, 100]");
+  p.seeds = static_cast<int>(seeds);
+  const double runs = number(path, root, "max_runs", "", "lab runs in all, an integer in [1, 1000]", 15.0);
+  if (runs != std::floor(runs) || runs < 1 || runs > 1000) fail(path, root["max_runs"], "max_runs", "expected an integer in [1, 1000]");
+  p.max_runs = static_cast<int>(runs);
   if (const YAML::Node s = root["set"]; s.IsDefined() && !s.IsNull()) {
     if (!s.IsSequence()) fail(path, s, "set", "expected a list of key.path=value");
     for (const auto& x : s) p.sets.push_back(x.Scalar());
@@ -184,14 +204,15 @@ Plan read_plan(const std::string& path) {
     try {
       g.base = Case::load(g.scenario, p.sets);
       need_lab_section(g.test, g.base.scenario(), g.scenario);
-      g.key = g.base.resolve(g.key);
-      const double now = std::stod(g.base.param(g.key).value);
+      // the key as written: each scenario resolves its names itself (materials[perlite] may be
+      // element 0 in one scenario and element 1 in another)
+      const double now = value_of(g.base, g.key);
       if (now < g.lo || now > g.hi)
         fail(path, a, at + "adjust", g.key + " is " + g.base.param(g.key).value + " in " + sc + ", outside [min, max]");
       // the physical bounds: the loader's own check of every value in the range
       Case probe = g.base;
-      probe.set(g.key, std::to_string(g.lo));
-      probe.set(g.key, std::to_string(g.hi));
+      probe.set(g.key, num17(g.lo));
+      probe.set(g.key, num17(g.hi));
     } catch (const ScenarioError& e) {
       fail(path, t, at.substr(0, at.size() - 1), e.what());
     }
@@ -208,11 +229,6 @@ Plan read_plan(const std::string& path) {
   return p;
 }
 
-std::string num17(double x) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", x);
-  return b;
-}
 
 struct RunRecord {
   std::size_t target = 0;
@@ -257,7 +273,8 @@ int calibrate_command(const std::vector<std::string>& args) {
   std::vector<std::string> fingerprint;
   for (const Target& g : plan.targets) {
     char b[32];
-    const std::string what = g.test_name + "\n" + std::to_string(plan.seeds) + "\n" + g.scenario + "\n" + g.base.scenario().text;
+    const std::string what = g.test_name + (g.at_displacement ? " at_displacement" : " peak") + "\n" + std::to_string(plan.seeds) +
+                             "\n" + g.scenario + "\n" + g.base.scenario().text;
     std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(scenario_fingerprint(what)));
     fingerprint.emplace_back(b);
   }
@@ -298,12 +315,14 @@ int calibrate_command(const std::vector<std::string>& args) {
                  foreign, out.c_str());
 
   std::map<std::string, double> now;  // the current value of every adjusted key
-  for (const Target& g : plan.targets) now[g.key] = std::stod(g.base.param(g.key).value);
+  for (const Target& g : plan.targets) now[g.key] = value_of(g.base, g.key);
   std::vector<std::vector<std::pair<double, double>>> tried(plan.targets.size());  // per target: (x, y)
   std::vector<std::optional<RunRecord>> last(plan.targets.size());
   std::vector<RunRecord> runs;
-  std::ofstream csv(out / "calibration.csv");
-  csv << "run,target,test,params,value,target_value,error,met,scenario_fingerprint\n";
+  // appended to: the rows of earlier invocations stay (a second one interrupted early loses none)
+  const bool fresh = !fs::exists(out / "calibration.csv");
+  std::ofstream csv(out / "calibration.csv", std::ios::app);
+  if (fresh) csv << "run,target,test,params,value,target_value,error,met,scenario_fingerprint\n";
   int exit = kExitOk;
   std::string reach;  // a target out of reach of its range
   auto met = [&](std::size_t t) {
@@ -340,8 +359,9 @@ int calibrate_command(const std::vector<std::string>& args) {
           q = best[k];
           break;
         }
-      x = q.second != p.second ? p.first + (g.value - p.second) * (q.first - p.first) / (q.second - p.second)
-                               : p.first + (g.value > p.second ? 0.25 : -0.25) * (g.hi - g.lo);
+      x = q.second != p.second && q.first != p.first
+              ? p.first + (g.value - p.second) * (q.first - p.first) / (q.second - p.second)
+              : p.first + (g.value > p.second ? 0.25 : -0.25) * (g.hi - g.lo);
     }
     return std::clamp(x, g.lo, g.hi);
   };
@@ -398,16 +418,25 @@ int calibrate_command(const std::vector<std::string>& args) {
         break;
       }
       r.value = g.at_displacement ? o.value_at : o.value;
+      if (!std::isfinite(r.value)) {
+        exit = kExitFailed;
+        std::fprintf(stderr, "augur calibrate: run %d measured no value (%s: the reading lies beyond the run?); stopped\n", count,
+                     g.test_name.c_str());
+        break;
+      }
     }
+    if (stale) tried[t].clear();  // the others' parameters moved: its earlier points are of another curve
     tried[t].emplace_back(now.at(g.key), r.value);
     last[t] = r;
     const bool ok = std::fabs(r.value - g.value) <= g.tolerance;
     std::printf("run %d: %s %.6g (target %.6g +- %.3g) %s; %s = %.6g\n", count, g.test_name.c_str(), r.value, g.value,
                 g.tolerance, ok ? "met" : "off", g.key.c_str(), now.at(g.key));
     std::fflush(stdout);
-    csv << count << "," << t << "," << g.test_name << "," << params_text(r.params) << "," << num17(r.value) << ","
-        << num17(g.value) << "," << num17(r.value - g.value) << "," << (ok ? 1 : 0) << "," << fingerprint[t] << "\n";
-    csv.flush();
+    if (reuse == done.end()) {
+      csv << count << "," << t << "," << g.test_name << "," << params_text(r.params) << "," << num17(r.value) << ","
+          << num17(g.value) << "," << num17(r.value - g.value) << "," << (ok ? 1 : 0) << "," << fingerprint[t] << "\n";
+      csv.flush();
+    }
     runs.push_back(r);
   }
 

@@ -10,6 +10,7 @@
 #include "app/args.hpp"
 #include "app/case.hpp"
 #include "app/runner.hpp"
+#include "app/signals.hpp"
 #include "dem/simulation.hpp"
 #include "dem/team.hpp"
 #include "io/run_output.hpp"
@@ -98,6 +99,14 @@ struct SeedRun {
 
 JsonValue vec(const Vec3& v) { return JsonValue::Array{v.x, v.y, v.z}; }
 
+// came_to_rest_s for the CSV: as the other columns (%.9g), empty when the run went to end_s
+std::string rest_text(const Summary& s) {
+  if (!s.came_to_rest_s) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", *s.came_to_rest_s);
+  return b;
+}
+
 // lab.json, lab.csv and the test's CSV, from the seeds run so far
 void write_results(const fs::path& out, Test test, const Scenario& sc, const std::vector<SeedRun>& runs, bool done) {
   JsonValue::Array rows;
@@ -114,7 +123,7 @@ void write_results(const fs::path& out, Test test, const Scenario& sc, const std
       char line[512];
       std::snprintf(line, sizeof line, "%llu,%s,%.9g,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%lld,%lld\n",
                     static_cast<unsigned long long>(r.seed), name(r.summary.status), r.summary.simulated_time_s,
-                    r.summary.came_to_rest_s ? std::to_string(*r.summary.came_to_rest_s).c_str() : "",
+                    rest_text(r.summary).c_str(),
                     f.bulk_density_kg_m3, f.bulk_density_by_volume_kg_m3, f.solid_fraction, f.interior_solid_fraction,
                     f.mass_kg, static_cast<long long>(f.below_rim), static_cast<long long>(f.in_vessel));
       csv << line;
@@ -216,7 +225,7 @@ void write_results(const fs::path& out, Test test, const Scenario& sc, const std
     char line[512];
     std::snprintf(line, sizeof line, "%llu,%s,%.9g,%s,%.9g,%.9g,%d,%lld,%.9g\n", static_cast<unsigned long long>(r.seed),
                   name(r.summary.status), r.summary.simulated_time_s,
-                  r.summary.came_to_rest_s ? std::to_string(*r.summary.came_to_rest_s).c_str() : "", h.angle_deg,
+                  rest_text(r.summary).c_str(), h.angle_deg,
                   h.spread_deg, h.sectors_fitted, static_cast<long long>(h.on_base), h.top_m);
     csv << line;
     JsonValue::Array sectors;
@@ -343,6 +352,13 @@ LabOutcome run_lab(LabTest test, const Case& base, int seeds, RunOptions opt, co
       std::printf("seed %llu: angle of repose %.2f deg, spread over %d sectors %.2f deg; heap top %.1f mm, %lld spheres on the base\n",
                   static_cast<unsigned long long>(seed), r.heap.angle_deg, r.heap.sectors_fitted, r.heap.spread_deg,
                   1e3 * r.heap.top_m, static_cast<long long>(r.heap.on_base));
+      if (r.heap.sectors_fitted == 0) {
+        std::fprintf(stderr, "augur lab: seed %llu: no sector has 4 surface points: no angle (is the heap on the base of "
+                             "lab.repose?); the run is counted as failed\n",
+                     static_cast<unsigned long long>(seed));
+        exit = kExitFailed;
+        break;
+      }
       if (r.heap.sectors_fitted < sc.lab.repose->sectors)
         std::fprintf(stderr, "augur lab: warning: %d of %d sectors had fewer than 4 surface points and were not fitted\n",
                      sc.lab.repose->sectors - r.heap.sectors_fitted, sc.lab.repose->sectors);
@@ -400,12 +416,14 @@ int lab_command(const std::vector<std::string>& args) {
   opt.overwrite = a.flag("--overwrite");
   opt.progress = !a.flag("--quiet");
   const std::vector<std::string> pos = a.positional(2);
-  if (pos.size() < 2) throw ArgsError("give a test and a scenario: augur lab bulk-density|repose SCENARIO.yaml (see augur lab --help)");
+  if (pos.size() < 2)
+    throw ArgsError("give a test and a scenario: augur lab bulk-density|repose|shear SCENARIO.yaml (see augur lab --help)");
   const std::optional<LabTest> test = lab_test_named(pos[0]);
   if (!test) throw ArgsError("unknown lab test '" + pos[0] + "': expected bulk-density, repose or shear (see augur lab --help)");
 
   const Case base = Case::load(pos[1], sets);
   need_lab_section(*test, base.scenario(), pos[1]);
+  StopSignalScope signals;  // a Ctrl-C between two seeds stops too (the finished seeds are written)
   return run_lab(*test, base, seeds, opt, out_arg.value_or("runs/lab/" + base.scenario().name)).exit;
 }
 

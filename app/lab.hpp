@@ -2,11 +2,12 @@
 //
 //   augur lab bulk-density SCENARIO   pour into the vessel of lab.bulk_density, strike off, weigh
 //   augur lab repose SCENARIO         pour a heap on the base of lab.repose, fit its slope all around
+//   augur lab shear SCENARIO          shear the sample of lab.shear over its plate: phi_z = F_S / F_N
 //
 // Each seed is a run of the case API (app/case.hpp) in DIR/seed_<seed>/; the
 // measurement (lab/measure.hpp) is taken on its last state and the seeds give
-// the uncertainty.  DIR gets lab.json, lab.csv (a row per seed), the profile or
-// the fill as CSV and lab.png (scripts/plot_lab.py with /usr/bin/python3).
+// the uncertainty.  DIR gets lab.json, lab.csv (a row per seed), the fill, the
+// profile or the shear curve as CSV and lab.png (scripts/plot_lab.py with /usr/bin/python3).
 #pragma once
 
 #include <cmath>

@@ -119,6 +119,7 @@ class Runner {
     // the rows before the checkpoint: the summary's means and the energy balance start at the first
     table_.rows = out_->written_rows();
     if (!table_.rows.empty()) first_row_ = table_.rows.front();
+    if (sc_.stop_at_rest && !table_.rows.empty()) rest_s_ = came_to_rest();  // it had come to rest: nothing to continue
     say(ctl_.log, "augur: resuming %s at step %lld (t = %.6g s)\n", dir_.c_str(), static_cast<long long>(s.step), s.time_s);
     return loop();
   }
@@ -196,7 +197,7 @@ class Runner {
       ctl_.on_progress(Progress{sim_->state().time_s, sc_.end_s, k, total, rate, particle_steps / std::max(wall, 1e-9),
                                 sim_->state().particles.size(), static_cast<double>(total - k) / rate, last});
     };
-    while (sim_->state().step < total) {
+    while (sim_->state().step < total && !rest_s_) {
       if (coupling_)
         coupling_->step();
       else
@@ -237,7 +238,7 @@ class Runner {
       }
     }
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-    if (ctl_.on_progress && status != RunStatus::completed) progress(sim_->state().step, wall, true);
+    if (ctl_.on_progress && (status != RunStatus::completed || rest_s_)) progress(sim_->state().step, wall, true);
     if (!failure_) checkpoint();  // a failed state is not worth resuming: the last checkpoint stays
     Result res;
     res.summary = make_summary(status, wall, particle_steps, sim_->state().step - step0);
@@ -465,7 +466,9 @@ class Runner {
     const RestCriterion& c = *sc_.stop_at_rest;
     const std::size_t t = col_index_.at("time_s"), v = col_index_.at("rms_speed_m_s");
     const double now = table_.rows.back()[t];
-    if (now - c.hold_s < c.after_s || sim_->state().particles.size() == 0) return std::nullopt;
+    // the rows must span the hold (a run started from another folder's checkpoint has only its own)
+    if (now - c.hold_s < c.after_s || table_.rows.front()[t] > now - c.hold_s || sim_->state().particles.size() == 0)
+      return std::nullopt;
     for (auto row = table_.rows.rbegin(); row != table_.rows.rend() && (*row)[t] >= now - c.hold_s; ++row)
       if (!((*row)[v] < c.rms_speed_m_s)) return std::nullopt;
     return now;

@@ -1432,6 +1432,8 @@ void read_lab(Obj& root, Scenario& sc) {
     sh.lid = sc.model.walls[lid].name;
     if (sc.model.walls[lid].motion.kind != dem::WallMotion::Kind::load)
       r.fail("lid", "a wall with motion: {type: load, axis: ..., force_N: ..., max_speed_m_s: ...}: a shear box needs a normal load");
+    if (sc.model.walls[lid].kind == dem::Wall::Kind::plane && dot(sc.model.walls[lid].motion.axis, sc.model.walls[lid].normal) <= 0)
+      r.fail("lid", "a lid whose motion.axis points along its normal, into the sample (it would back away from it)");
     sh.load_N = sc.model.walls[lid].motion.force_N;
     sh.box.area_m2 = r.num("area_m2", "the box's cross-section > 0 (m^2): the normal stress is F_N / area_m2", positive);
     sh.box.at_m = r.num("at_displacement_m", sh.box.at_m, "a displacement > 0 (m) of the second reading (the paper: 10 % of the box)",

@@ -94,6 +94,8 @@ HeapFit fit_heap(const HeapBase& b, std::span<const Vec3> x, std::span<const dou
   std::vector<double> edges;
   for (int k = 0; lo + k * d <= hi + 1e-12; ++k) edges.push_back(lo + k * d);
   const double width = 2 * std::numbers::pi / b.sectors;
+  // the sector of an azimuth in [-pi, pi]: by index, so that rounding loses no sphere at pi
+  auto sector_of = [&](double az) { return std::clamp(static_cast<int>((az + std::numbers::pi) / width), 0, b.sectors - 1); };
   double sum = 0;
   for (int s = 0; s < b.sectors; ++s) {
     HeapSector sec;
@@ -102,8 +104,7 @@ HeapFit fit_heap(const HeapBase& b, std::span<const Vec3> x, std::span<const dou
     for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
       double top = -INFINITY;
       for (const OnBase& p : on)
-        if (p.azimuth >= sec.azimuth_from_rad && p.azimuth < sec.azimuth_to_rad && p.r >= edges[k] && p.r < edges[k + 1])
-          top = std::max(top, p.top);
+        if (sector_of(p.azimuth) == s && p.r >= edges[k] && p.r < edges[k + 1]) top = std::max(top, p.top);
       if (std::isfinite(top)) {
         sec.r_m.push_back(0.5 * (edges[k] + edges[k + 1]));
         sec.top_m.push_back(top);
@@ -130,7 +131,7 @@ HeapFit fit_heap(const HeapBase& b, std::span<const Vec3> x, std::span<const dou
     fit.sectors.push_back(std::move(sec));
   }
   const double n = fit.sectors_fitted;
-  if (n > 0) fit.angle_deg = sum / n;
+  fit.angle_deg = n > 0 ? sum / n : NAN;  // no sector fitted: no angle (never a 0 deg mean)
   double ss = 0;
   for (const HeapSector& sec : fit.sectors)
     if (sec.fitted) ss += (sec.angle_deg - fit.angle_deg) * (sec.angle_deg - fit.angle_deg);
@@ -165,7 +166,8 @@ ShearCurve measure_shear(const ShearBox& b, std::span<const double> t_s, std::sp
   for (std::size_t k = 0; k < n; ++k)
     if (c.phi[k] > c.peak_phi) c.peak_phi = c.phi[k], c.peak_at_m = c.displacement_m[k];
   c.phi_at = NAN;
-  for (std::size_t k = 1; k < n; ++k)
+  if (c.displacement_m.front() >= b.at_m) c.phi_at = c.phi.front();  // the first row is past it: no extrapolation
+  for (std::size_t k = 1; k < n && std::isnan(c.phi_at); ++k)
     if (c.displacement_m[k] >= b.at_m) {
       const double u0 = c.displacement_m[k - 1], u1 = c.displacement_m[k];
       const double w = u1 > u0 ? (b.at_m - u0) / (u1 - u0) : 1.0;

@@ -5,6 +5,8 @@
 //                    with its rim, then weighed: rho_b = m / V
 //   angle of repose  the slope of a poured heap's surface, fitted in every
 //                    azimuth sector, not read at one point
+//   outer friction   a sample sheared over a plate under a normal load: F_S / F_N
+//                    from the plate's forces, at the curve's peak and at a displacement
 //
 // Both are pure functions of the particles, tested against beds whose answer is
 // known (tests/test_lab.cpp); `augur lab` (app/lab.cpp) runs the scenarios.
@@ -66,10 +68,10 @@ struct HeapSector {
 };
 
 struct HeapFit {
-  double angle_deg = 0;    // the mean over the fitted sectors
+  double angle_deg = 0;    // the mean over the fitted sectors (NaN when none is)
   double spread_deg = 0;   // their sample standard deviation
   int sectors_fitted = 0;
-  std::int64_t on_base = 0;       // spheres above the base and within its radius plus two largest diameters
+  std::int64_t on_base = 0;       // spheres above the base and within its radius plus the largest diameter
   double top_m = 0;               // the highest sphere top above the base
   double mean_diameter_m = 0;     // of the spheres on the base: the radial bin width
   std::vector<HeapSector> sectors;

@@ -282,6 +282,19 @@ TEST(LabRest, StopsAtTheFirstRowAtRest) {
   EXPECT_EQ(*resumed.summary.came_to_rest_s, t_rest);
   EXPECT_EQ(resumed.summary.state_hash, r.summary.state_hash);
   EXPECT_NE(slurp(d / "half" / "summary.json").find("\"came_to_rest_s\": "), std::string::npos);
+  // resumed after it had come to rest: nothing more is run
+  const Result again = run(Case::from_checkpoint((d / "half").string()), quiet((d / "half").string()));
+  ASSERT_TRUE(again.summary.came_to_rest_s.has_value());
+  EXPECT_EQ(*again.summary.came_to_rest_s, t_rest);
+  EXPECT_EQ(again.summary.state_hash, r.summary.state_hash);
+  // started from another folder's checkpoint inside the hold window: its own rows must span the hold
+  RunControl early = quiet((d / "early").string());
+  early.interrupt_after_steps = r.summary.step - 300;
+  ASSERT_EQ(run(c, early).status(), RunStatus::interrupted);
+  const double t0 = static_cast<double>(r.summary.step - 300) * 2.0e-5;
+  const Result elsewhere = run(Case::from_checkpoint((d / "early").string()), quiet((d / "elsewhere").string()));
+  ASSERT_TRUE(elsewhere.summary.came_to_rest_s.has_value());
+  EXPECT_GE(*elsewhere.summary.came_to_rest_s, t0 + 0.02 - 1e-9) << "the hold counts from its own first row";
 }
 
 // The lab: section and stop_at_rest refuse what they cannot measure, naming the key.
@@ -538,7 +551,7 @@ TEST(LabCalibrate, MeetsABulkDensityTargetAndResumes) {
   EXPECT_LE(runs, 6) << "the first step is proportional (rho_b = phi rho_p): a few runs meet 2 %";
   // the last run met the target at the value calibrated.yaml holds
   const std::string cal = slurp(d / "cal" / "calibrated.yaml");
-  ASSERT_TRUE(std::regex_search(cal, m, std::regex(R"re(materials\[0\]\.density_kg_m3: ([0-9.e+]+))re"))) << cal;
+  ASSERT_TRUE(std::regex_search(cal, m, std::regex(R"re(materials\[grains\]\.density_kg_m3: ([0-9.e+]+))re"))) << cal;
   const double rho_p = std::stod(m[1].str());
   EXPECT_GT(rho_p, 600);
   EXPECT_LT(rho_p, 1000) << "450 kg/m3 of bulk at a solid fraction of about 0.5";

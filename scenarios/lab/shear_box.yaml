@@ -4,15 +4,15 @@
 #   augur lab shear scenarios/lab/shear_box.yaml
 # The box: a fixed frame of four steel planes 60 x 60 mm standing on a steel plate; the
 # sample, spheres of r = 2 mm (the paper's smallest) at 200 kg/m3, starts on a jittered
-# lattice; a steel lid of 1 kg (motion: load) presses it with 1800 N = 500 kPa x 3600 mm2,
-# the load rising over 0.02 s; from 0.04 s the plate moves at 0.1 m/s under the sample
-# (inertial number about 2e-4: quasi-static) for 10 mm.  phi_z = F_S / F_N is read from the
+# lattice; a steel servo lid (motion: load, no mass: it moves at up to 2 m/s as the force is
+# off) presses it with 1800 N = 500 kPa x 3600 mm2, the load rising over 0.02 s; from 0.05 s
+# the plate moves at 0.1 m/s under the sample (inertial number about 2e-4: quasi-static) for 11 mm.  phi_z = F_S / F_N is read from the
 # plate's own forces (the frame carries part of the lid's load by wall friction, the plate
 # what reaches it), at the curve's peak and at 6 mm (10 % of the box).
 # The stiffness: at 500 kPa a contact carries about sigma (2R)^2 = 8 N; with the lab's
 # E = 5 MPa that would be a Hertz overlap near the radius itself.  The shear box has a
-# stiffness of its own, E = 0.5 GPa (overlap 3.7 % of R); docs/validation/lab.md shows the
-# result against E = 5 GPa (0.8 %).
+# stiffness of its own, E = 0.5 GPa (largest overlap under the load 5.8 % of R);
+# docs/validation/lab.md shows the result against E = 5 GPa.
 augur: 1
 name: shear_box
 seed: 21
